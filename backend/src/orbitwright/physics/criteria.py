@@ -1,0 +1,161 @@
+r"""The static construction criteria of the paper's Table 2, judged on a sampled history.
+
+Rows judged here (the dynamic rows need the simulation engine):
+
+``moir_stable``
+    *Mass distribution*: "MOIR should stay in the stable region" (paper §II.A, Figs. 2-3, 5).
+    Judged on the signed map margin (:func:`orbitwright.physics.stability.stability_margin`).
+``initial_offset``
+    *Initial condition*: "offset should be within 90 deg" (paper §II.B). The offset is that of
+    the principal axes (about which the body librates, §III.C) from LVLH at t = 0.
+``initial_rate``
+    *Initial condition*: "initial rate should be within the limit" (paper eqs. 11-12). Pitch uses
+    the exact bound with the initial pitch angle (PHYSICS.md §4); roll and yaw the paper's
+    estimates, which neglect roll-yaw coupling.
+
+Statuses: ``pass``, ``warn`` (on a boundary within :data:`BOUNDARY_BAND`, or in the DeBra-Delp
+region, which energy dissipation destabilises - PHYSICS.md §3), ``fail``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Literal
+
+import numpy as np
+from numpy.typing import NDArray
+
+from orbitwright.physics.rotations import dcm_from_euler321, euler321_from_dcm
+from orbitwright.physics.stability import Assessment, Region, pitch_rate_bound_rad_s
+
+Status = Literal["pass", "warn", "fail"]
+
+BOUNDARY_BAND = 1e-6
+"""Half-width of the band about a stability boundary (in map units of k) inside which the
+MOIR is reported as *on the boundary* (warn) instead of flipping between pass and fail on
+round-off. A uniform equilateral prism sits exactly on the pitch boundary (PHYSICS.md §3)."""
+
+
+@dataclass(frozen=True)
+class Verdict:
+    """One criterion judged over a history."""
+
+    criterion: str
+    title: str
+    status: Status
+    value: float
+    limit: float
+    unit: str
+    sample_index: int
+    explanation: str
+
+
+def moir_stable(assessment: Assessment) -> Verdict:
+    """Table 2, row 1: the MOIR stays in the stable region at every sampled instant."""
+    margin = assessment.margin
+    worst = int(np.argmin(margin))
+    low = float(margin[worst])
+    in_debra = bool(np.any(assessment.region == Region.DEBRA_DELP))
+    status: Status
+    if low < -BOUNDARY_BAND:
+        status = "fail"
+        why = (f"MOIR leaves the stable region (map margin {low:.4g}); paper §II.A, Fig. 2, "
+               "Table 2: the MOIR should stay in the stable region.")
+    elif low <= BOUNDARY_BAND:
+        status = "warn"
+        why = (f"MOIR touches a stability boundary (map margin {low:.3g}, within ±"
+               f"{BOUNDARY_BAND:g}): neutral, decided by the mass distribution; paper §II.A.")
+    elif in_debra:
+        status = "warn"
+        worst = int(np.argmax(assessment.region == Region.DEBRA_DELP))
+        why = ("MOIR enters the DeBra-Delp region: stable only without energy dissipation, "
+               "and the paper asks every structure to carry a damper (§III.E).")
+    else:
+        status = "pass"
+        why = (f"MOIR stays in the Lagrange region, closest {low:.4g} from a boundary; paper "
+               "§II.A, Fig. 2.")
+    return Verdict("moir_stable", "MOIR stays in the stable region", status, low, 0.0,
+                   "map units of k", worst, why)
+
+
+def libration_offset_rad(assessment: Assessment, angles_rad: NDArray[np.float64],
+                         sample: int = 0) -> NDArray[np.float64]:
+    r"""Attitude of the principal axes relative to LVLH, ``[roll, pitch, yaw]``.
+
+    With :math:`C_{BL}` the initial attitude and :math:`V` the principal axes in structure
+    coordinates, the principal frame's attitude is :math:`C_{PL} = V^T C_{BL}`.
+    """
+    c_bl = dcm_from_euler321(angles_rad)
+    v = assessment.principal_axes[sample]
+    return np.asarray(euler321_from_dcm(v.T @ c_bl))
+
+
+def initial_offset(assessment: Assessment, angles_rad: NDArray[np.float64]) -> Verdict:
+    """Table 2, row 2: the initial offset from the libration centre is under 90° on every axis."""
+    off = np.abs(libration_offset_rad(assessment, angles_rad))
+    axis = int(np.argmax(off))
+    value = math.degrees(float(off[axis]))
+    name = ("roll", "pitch", "yaw")[axis]
+    status: Status = "pass" if value < 90.0 else "fail"
+    why = (f"largest initial offset of the principal axes from LVLH is {value:.3g}° in {name}; "
+           "GG restores only offsets under 90° (paper §II.B).")
+    return Verdict("initial_offset", "Initial offset within 90°", status, value, 90.0, "deg", 0,
+                   why)
+
+
+def initial_rate(assessment: Assessment, angles_rad: NDArray[np.float64],
+                 rates_rad_s: NDArray[np.float64], orbit_rate_rad_s: float) -> Verdict:
+    """Table 2, row 3: each initial rate (relative to LVLH) is within its limit at t = 0."""
+    lim = assessment.rate_limits_rad_s[0].copy()
+    lim[1] = float(pitch_rate_bound_rad_s(assessment.k_pitch[0], angles_rad[1], orbit_rate_rad_s))
+    rates = np.abs(np.asarray(rates_rad_s, dtype=float))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ratio = np.where(rates == 0.0, 0.0, rates / lim)
+    axis = int(np.argmax(ratio))
+    name = ("roll", "pitch", "yaw")[axis]
+    value, limit = math.degrees(float(rates[axis])), math.degrees(float(lim[axis]))
+    status: Status = "pass" if ratio[axis] < 1.0 else "fail"
+    source = ("exact bound Ω√(3k_pitch)|cos θ₀| (PHYSICS.md §4, paper eq. 11)" if axis == 1
+              else "paper eq. (12) estimate, which neglects roll-yaw coupling")
+    why = (f"initial {name} rate {value:.4g} deg/s against its limit {limit:.4g} deg/s, "
+           f"{source}.")
+    return Verdict("initial_rate", "Initial rate within its limit", status, value, limit,
+                   "deg/s", 0, why)
+
+
+def share_stable(t_s: NDArray[np.float64], step_index: NDArray[np.int64],
+                 margin: NDArray[np.float64]) -> tuple[float, dict[int, float]]:
+    """Share of the duration spent in a stable region, overall and per step.
+
+    Between consecutive samples of one step the margin is interpolated linearly, so a crossing
+    is placed where the margin changes sign. A step of zero duration counts by its one sample
+    (in the per-step share only).
+    """
+    per_step: dict[int, float] = {}
+    total_t = 0.0
+    total_stable = 0.0
+    for k in np.unique(step_index[step_index >= 0]):
+        sel = np.flatnonzero(step_index == k)
+        t = t_s[sel]
+        m = margin[sel]
+        dt = np.diff(t)
+        dur = float(dt.sum())
+        if dur <= 0.0:
+            per_step[int(k)] = float(m[0] > 0.0)
+            continue
+        m0, m1 = m[:-1], m[1:]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            cross = np.where(m0 != m1, m0 / (m0 - m1), 0.0)
+        frac = np.where((m0 > 0) & (m1 > 0), 1.0,
+                        np.where((m0 <= 0) & (m1 <= 0), 0.0,
+                                 np.where(m0 > 0, cross, 1.0 - cross)))
+        stable_t = float(np.sum(frac * dt))
+        per_step[int(k)] = stable_t / dur
+        total_t += dur
+        total_stable += stable_t
+    if total_t > 0.0:
+        overall = total_stable / total_t
+    else:
+        overall = float(np.mean(margin > 0.0))
+    return overall, per_step

@@ -1,0 +1,385 @@
+r"""Mass properties of bodies and of the composite structure.
+
+Every body is described in the *structure frame* (fixed to the base body; x roll, y pitch,
+z yaw, PHYSICS.md §1) by its mass, the position of its own centre of gravity (CG) and its
+inertia tensor about that CG in structure axes. The composite follows from the parallel-axis
+theorem (Steiner):
+
+.. math::
+    M = \sum_i m_i,\qquad
+    \mathbf{C} = \frac{1}{M}\sum_i m_i \mathbf{c}_i,\qquad
+    \mathbf{I} = \sum_i \left[\mathbf{J}_i + m_i\left(\lVert\boldsymbol{\rho}_i\rVert^2 E
+                 - \boldsymbol{\rho}_i\boldsymbol{\rho}_i^T\right)\right],
+    \quad \boldsymbol{\rho}_i = \mathbf{c}_i - \mathbf{C}.
+
+Shapes (own-CG inertia in the shape's local axes; Meriam & Kraige, *Dynamics*, App. B):
+
+============  ===========================================================================
+point         :math:`\mathbf{J} = 0`
+rod           slender uniform rod of length L along unit vector u:
+              :math:`\mathbf{J} = \tfrac{mL^2}{12}(E - \mathbf{u}\mathbf{u}^T)`
+box           solid cuboid a×b×c: :math:`J = \tfrac{m}{12}\operatorname{diag}(b^2+c^2, a^2+c^2, a^2+b^2)`
+plate         thin rectangle a×b in its local x-y plane:
+              :math:`J = \tfrac{m}{12}\operatorname{diag}(b^2, a^2, a^2+b^2)`
+inertia       an explicit tensor about the body's own CG
+============  ===========================================================================
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+from dataclasses import dataclass, field
+from itertools import permutations
+from typing import Protocol
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from orbitwright.physics.rotations import euler321_from_dcm
+
+FloatArray = NDArray[np.float64]
+
+_EYE = np.eye(3)
+
+
+def _vec3(v: ArrayLike) -> FloatArray:
+    a = np.asarray(v, dtype=float).reshape(3)
+    return a
+
+
+class Body(Protocol):
+    """What the composite needs of a body: its mass, CG and inertia about that CG."""
+
+    @property
+    def mass_kg(self) -> float: ...
+
+    @property
+    def cg_m(self) -> FloatArray: ...
+
+    @property
+    def inertia_cg_kg_m2(self) -> FloatArray: ...
+
+    @property
+    def reference_point_m(self) -> FloatArray:
+        """The point a ``move`` path starts from (the position that defines the body)."""
+        ...
+
+    def translated(self, offset_m: ArrayLike) -> Body: ...
+
+    def rotated(self, rotation: ArrayLike, pivot_m: ArrayLike) -> Body: ...
+
+
+@dataclass(frozen=True)
+class PointMass:
+    """A point mass at ``position_m``."""
+
+    mass_kg: float
+    position_m: FloatArray = field(default_factory=lambda: np.zeros(3))
+
+    @property
+    def cg_m(self) -> FloatArray:
+        return _vec3(self.position_m)
+
+    @property
+    def inertia_cg_kg_m2(self) -> FloatArray:
+        return np.zeros((3, 3))
+
+    @property
+    def reference_point_m(self) -> FloatArray:
+        return self.cg_m
+
+    def translated(self, offset_m: ArrayLike) -> PointMass:
+        return PointMass(self.mass_kg, self.cg_m + _vec3(offset_m))
+
+    def rotated(self, rotation: ArrayLike, pivot_m: ArrayLike) -> PointMass:
+        r = np.asarray(rotation, dtype=float)
+        p = _vec3(pivot_m)
+        return PointMass(self.mass_kg, p + r @ (self.cg_m - p))
+
+
+@dataclass(frozen=True)
+class Rod:
+    """A slender uniform rod from ``start_m`` to ``end_m``."""
+
+    mass_kg: float
+    start_m: FloatArray
+    end_m: FloatArray
+
+    @property
+    def length_m(self) -> float:
+        return float(np.linalg.norm(_vec3(self.end_m) - _vec3(self.start_m)))
+
+    @property
+    def axis(self) -> FloatArray:
+        """Unit vector from start to end."""
+        d = _vec3(self.end_m) - _vec3(self.start_m)
+        n = np.linalg.norm(d)
+        if n == 0.0:
+            raise ValueError("a rod of zero length has no axis")
+        return d / n
+
+    @property
+    def cg_m(self) -> FloatArray:
+        return 0.5 * (_vec3(self.start_m) + _vec3(self.end_m))
+
+    @property
+    def inertia_cg_kg_m2(self) -> FloatArray:
+        d = _vec3(self.end_m) - _vec3(self.start_m)
+        return rod_inertia(self.mass_kg, d)
+
+    @property
+    def reference_point_m(self) -> FloatArray:
+        return _vec3(self.start_m)
+
+    def translated(self, offset_m: ArrayLike) -> Rod:
+        o = _vec3(offset_m)
+        return Rod(self.mass_kg, _vec3(self.start_m) + o, _vec3(self.end_m) + o)
+
+    def rotated(self, rotation: ArrayLike, pivot_m: ArrayLike) -> Rod:
+        r = np.asarray(rotation, dtype=float)
+        p = _vec3(pivot_m)
+        return Rod(
+            self.mass_kg, p + r @ (_vec3(self.start_m) - p), p + r @ (_vec3(self.end_m) - p)
+        )
+
+    def with_length(self, length_m: float) -> Rod:
+        """The same rod with its end moved along its axis to ``length_m`` (start fixed)."""
+        return Rod(self.mass_kg, _vec3(self.start_m), _vec3(self.start_m) + self.axis * length_m)
+
+
+def rod_inertia(mass_kg: ArrayLike, span_m: ArrayLike) -> FloatArray:
+    r"""Inertia of a slender uniform rod about its CG, :math:`\tfrac{m}{12}(L^2 E - \mathbf{d}\mathbf{d}^T)`.
+
+    ``span_m`` is the vector from start to end, shape ``(..., 3)``; ``mass_kg`` broadcasts
+    against its leading dimensions.
+    """
+    d = np.asarray(span_m, dtype=float)
+    m = np.asarray(mass_kg, dtype=float)
+    dd = np.sum(d * d, axis=-1)
+    out = (m / 12.0)[..., None, None] * (
+        dd[..., None, None] * _EYE - d[..., :, None] * d[..., None, :]
+    )
+    return np.asarray(out)
+
+
+@dataclass(frozen=True)
+class OrientedBody:
+    """A body with its own principal inertia ``local_inertia_kg_m2`` (diagonal, in its local
+    axes) and local axes given as the columns of ``axes`` (structure-frame unit vectors)."""
+
+    mass_kg: float
+    position_m: FloatArray
+    local_inertia_kg_m2: FloatArray
+    axes: FloatArray = field(default_factory=lambda: np.eye(3))
+
+    @property
+    def cg_m(self) -> FloatArray:
+        return _vec3(self.position_m)
+
+    @property
+    def inertia_cg_kg_m2(self) -> FloatArray:
+        a = np.asarray(self.axes, dtype=float)
+        return np.asarray(a @ np.asarray(self.local_inertia_kg_m2, dtype=float) @ a.T)
+
+    @property
+    def reference_point_m(self) -> FloatArray:
+        return self.cg_m
+
+    def translated(self, offset_m: ArrayLike) -> OrientedBody:
+        return OrientedBody(
+            self.mass_kg, self.cg_m + _vec3(offset_m), self.local_inertia_kg_m2, self.axes
+        )
+
+    def rotated(self, rotation: ArrayLike, pivot_m: ArrayLike) -> OrientedBody:
+        r = np.asarray(rotation, dtype=float)
+        p = _vec3(pivot_m)
+        return OrientedBody(
+            self.mass_kg, p + r @ (self.cg_m - p), self.local_inertia_kg_m2, r @ self.axes
+        )
+
+
+def box(mass_kg: float, position_m: ArrayLike, size_m: ArrayLike, axes: ArrayLike | None = None
+        ) -> OrientedBody:
+    r"""Solid uniform cuboid with edges ``size_m = [a, b, c]`` along its local x, y, z axes.
+
+    .. math:: J = \tfrac{m}{12}\operatorname{diag}(b^2 + c^2,\ a^2 + c^2,\ a^2 + b^2)
+    """
+    a, b, c = _vec3(size_m)
+    j = mass_kg / 12.0 * np.diag([b * b + c * c, a * a + c * c, a * a + b * b])
+    return OrientedBody(mass_kg, _vec3(position_m), j, np.eye(3) if axes is None else
+                        np.asarray(axes, dtype=float))
+
+
+def plate(mass_kg: float, position_m: ArrayLike, size_m: ArrayLike, axes: ArrayLike | None = None
+          ) -> OrientedBody:
+    r"""Thin uniform rectangle a×b spanning its local x (a) and y (b) axes; normal = local z.
+
+    .. math:: J = \tfrac{m}{12}\operatorname{diag}(b^2,\ a^2,\ a^2 + b^2)
+    """
+    s = np.asarray(size_m, dtype=float).reshape(2)
+    a, b = float(s[0]), float(s[1])
+    j = mass_kg / 12.0 * np.diag([b * b, a * a, a * a + b * b])
+    return OrientedBody(mass_kg, _vec3(position_m), j, np.eye(3) if axes is None else
+                        np.asarray(axes, dtype=float))
+
+
+def explicit_inertia(mass_kg: float, position_m: ArrayLike, inertia_kg_m2: ArrayLike
+                     ) -> OrientedBody:
+    """A body given by its mass, CG and a full inertia tensor about its CG (structure axes)."""
+    return OrientedBody(mass_kg, _vec3(position_m), np.asarray(inertia_kg_m2, dtype=float))
+
+
+def axes_with_normal(normal: ArrayLike) -> FloatArray:
+    r"""Local axes of a plate whose normal (local z) is ``normal``.
+
+    The local frame is the structure frame turned by the *shortest* rotation that takes
+    :math:`\hat z` onto :math:`\hat n` (about :math:`\hat z \times \hat n`). For ``n = +z`` this
+    is the identity; for ``n = -z`` it is a half turn about x. Returns the ``(3, 3)`` matrix whose
+    columns are the local x, y, z axes in structure coordinates.
+    """
+    n = _vec3(normal)
+    n = n / np.linalg.norm(n)
+    z = np.array([0.0, 0.0, 1.0])
+    c = float(n @ z)
+    if c > 1.0 - 1e-15:
+        return np.eye(3)
+    if c < -1.0 + 1e-15:
+        return np.diag([1.0, -1.0, -1.0])
+    k = np.cross(z, n)
+    s = float(np.linalg.norm(k))
+    k = k / s
+    kx = np.array([[0.0, -k[2], k[1]], [k[2], 0.0, -k[0]], [-k[1], k[0], 0.0]])
+    return np.asarray(_EYE + s * kx + (1.0 - c) * (kx @ kx))
+
+
+def parallel_axis(mass_kg: ArrayLike, offset_m: ArrayLike) -> FloatArray:
+    r"""Steiner term :math:`m(\lVert\boldsymbol\rho\rVert^2 E - \boldsymbol\rho\boldsymbol\rho^T)`.
+
+    Shapes: ``mass_kg (...)``, ``offset_m (..., 3)`` → ``(..., 3, 3)``.
+    """
+    r = np.asarray(offset_m, dtype=float)
+    m = np.asarray(mass_kg, dtype=float)
+    rr = np.sum(r * r, axis=-1)
+    return np.asarray(
+        m[..., None, None] * (rr[..., None, None] * _EYE - r[..., :, None] * r[..., None, :])
+    )
+
+
+@dataclass(frozen=True)
+class MassProperties:
+    """Composite mass, CG (structure frame) and inertia about the CG (structure axes)."""
+
+    mass_kg: float
+    cg_m: FloatArray
+    inertia_kg_m2: FloatArray
+
+
+def composite(bodies: Iterable[Body]) -> MassProperties:
+    """Mass, CG and inertia about the CG of a set of bodies (parallel-axis theorem)."""
+    items = list(bodies)
+    if not items:
+        raise ValueError("a composite needs at least one body")
+    m = np.array([b.mass_kg for b in items], dtype=float)
+    c = np.array([b.cg_m for b in items], dtype=float)
+    j = np.array([b.inertia_cg_kg_m2 for b in items], dtype=float)
+    total = float(m.sum())
+    if not total > 0.0:
+        raise ValueError("the total mass must be positive")
+    cg = (m[:, None] * c).sum(axis=0) / total
+    inertia = j.sum(axis=0) + parallel_axis(m, c - cg).sum(axis=0)
+    return MassProperties(total, cg, 0.5 * (inertia + inertia.T))
+
+
+# -- principal axes ------------------------------------------------------------------------
+
+_PERMS = np.array(list(permutations(range(3))))
+"""The six ways to assign three eigenvectors to the structure axes x, y, z."""
+
+ROUNDOFF_PRODUCT_RATIO = 1e-12
+"""Products of inertia below this fraction of the trace are treated as exact zeros, so that a
+symmetric structure with two equal moments keeps its structure axes as principal axes instead
+of an arbitrary pair chosen by round-off."""
+
+
+def principal_axes(inertia_kg_m2: ArrayLike) -> tuple[FloatArray, FloatArray]:
+    r"""Principal moments and axes, each assigned to the structure axis it lies closest to.
+
+    The eigenvectors :math:`\mathbf{v}_k` of :math:`\mathbf{I}` are permuted so that the
+    product :math:`\prod_k |v_{kk}|` is largest (the assignment closest to the structure axes),
+    signed so that each has a positive component along its structure axis, and the set is made
+    right-handed (PHYSICS.md §2).
+
+    Parameters
+    ----------
+    inertia_kg_m2
+        ``(..., 3, 3)`` symmetric inertia tensors.
+
+    Returns
+    -------
+    moments
+        ``(..., 3)`` principal moments about the axes closest to x, y, z.
+    axes
+        ``(..., 3, 3)``: column k is the principal axis assigned to structure axis k.
+    """
+    j = np.asarray(inertia_kg_m2, dtype=float)
+    tr = np.trace(j, axis1=-2, axis2=-1)[..., None, None]
+    off = ~np.eye(3, dtype=bool)
+    small = off & (np.abs(j) <= ROUNDOFF_PRODUCT_RATIO * np.abs(tr))
+    j = np.where(small, 0.0, j)
+    w, v = np.linalg.eigh(j)
+    # score of each permutation: prod |v[k, perm[k]]|
+    absv = np.abs(v)
+    scores = np.prod(absv[..., np.arange(3)[None, :], _PERMS], axis=-1)  # (..., 6)
+    best = _PERMS[np.argmax(scores, axis=-1)]  # (..., 3)
+    moments = np.take_along_axis(w, best, axis=-1)
+    axes = np.take_along_axis(v, best[..., None, :], axis=-1)
+    diag = np.diagonal(axes, axis1=-2, axis2=-1)
+    axes = axes * np.where(diag < 0, -1.0, 1.0)[..., None, :]
+    det = np.linalg.det(axes)
+    # A left-handed set (possible only with round-off on a degenerate pair): flip the column
+    # with the smallest diagonal, the one least tied to its structure axis.
+    flip = np.argmin(np.abs(np.diagonal(axes, axis1=-2, axis2=-1)), axis=-1)
+    sign = np.where(
+        (det < 0)[..., None] & (np.arange(3) == flip[..., None]), -1.0, 1.0
+    )
+    axes = axes * sign[..., None, :]
+    return moments, axes
+
+
+def principal_axis_offset_rad(axes: ArrayLike) -> FloatArray:
+    r"""Offset of the principal axes from the structure axes as ``[roll, pitch, yaw]``.
+
+    With the columns of ``axes`` the principal axes in structure coordinates, the attitude at
+    which they line up with LVLH is :math:`C_{BL} = [\mathbf{v}_x\ \mathbf{v}_y\ \mathbf{v}_z]`;
+    its 3-2-1 angles are the offset, i.e. the centre about which the structure librates
+    (paper §III.C).
+    """
+    return euler321_from_dcm(axes)
+
+
+def inertia_defects(inertia_kg_m2: ArrayLike, rel_tol: float = 1e-9) -> list[str]:
+    r"""Reasons why a tensor cannot be the inertia of a physical body (empty when it can).
+
+    A physical inertia tensor is symmetric, positive semi-definite, and its principal moments
+    obey the triangle inequality :math:`I_a \le I_b + I_c` (PHYSICS.md §2).
+    """
+    j = np.asarray(inertia_kg_m2, dtype=float)
+    if j.shape != (3, 3):
+        return [f"must be 3×3, got shape {j.shape}"]
+    if not np.all(np.isfinite(j)):
+        return ["must be finite"]
+    scale = max(float(np.max(np.abs(j))), 1e-300)
+    problems = []
+    if np.max(np.abs(j - j.T)) > rel_tol * scale:
+        problems.append("must be symmetric")
+    w = np.linalg.eigvalsh(0.5 * (j + j.T))
+    if w[0] < -rel_tol * scale:
+        problems.append(
+            f"must be positive semi-definite (smallest principal moment {w[0]:.6g} kg·m²)"
+        )
+    elif w[2] > w[0] + w[1] + rel_tol * scale:
+        problems.append(
+            "principal moments break the triangle inequality "
+            f"({w[2]:.6g} > {w[0]:.6g} + {w[1]:.6g} kg·m²)"
+        )
+    return problems

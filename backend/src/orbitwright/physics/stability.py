@@ -1,0 +1,396 @@
+r"""Gravity-gradient stability of a rigid body on a circular orbit (paper §II; PHYSICS.md §§2-4).
+
+Moment-of-inertia ratios (MOIR), from the principal moments about the *system* CG, each
+assigned to the structure axis it lies closest to:
+
+.. math:: k_{roll} = \frac{I_y - I_z}{I_x},\quad
+          k_{pitch} = \frac{I_x - I_z}{I_y},\quad
+          k_{yaw} = \frac{I_y - I_x}{I_z}
+
+Linearised libration (paper eqs. 5-7):
+
+- pitch :math:`\ddot\theta + 3\Omega^2 k_{pitch}\theta = 0`, stable iff :math:`k_{pitch} > 0`;
+- roll-yaw, characteristic polynomial
+  :math:`s^4 + \Omega^2(1 + 3k_r + k_r k_y)s^2 + 4\Omega^4 k_r k_y = 0`, stable iff
+  :math:`k_r k_y > 0` and :math:`1 + 3k_r + k_r k_y > 4\sqrt{k_r k_y}`.
+
+Regions on the stability map (:math:`k_{roll}` horizontal, :math:`k_{yaw}` vertical):
+*Lagrange* :math:`k_r > k_y > 0`, *DeBra-Delp* :math:`k_y < k_r < 0` with the roll-yaw
+inequality, everything else unstable. A case exactly on a boundary counts as not stable.
+
+All functions broadcast over leading array dimensions, so a whole construction history is
+assessed in one call.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from enum import IntEnum
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+FloatArray = NDArray[np.float64]
+BoolArray = NDArray[np.bool_]
+IntArray = NDArray[np.int64]
+
+
+class Region(IntEnum):
+    """Region of the gravity-gradient stability map."""
+
+    UNSTABLE = 0
+    LAGRANGE = 1
+    DEBRA_DELP = 2
+
+
+class Mode(IntEnum):
+    """Bit flags of the libration modes that fail (0: none)."""
+
+    PITCH = 1
+    ROLL_YAW_DIVERGENT = 2
+    ROLL_YAW_OSCILLATORY = 4
+
+
+MODE_NAMES = {
+    Mode.PITCH: "pitch",
+    Mode.ROLL_YAW_DIVERGENT: "roll_yaw_divergent",
+    Mode.ROLL_YAW_OSCILLATORY: "roll_yaw_oscillatory",
+}
+REGION_NAMES = {Region.UNSTABLE: "unstable", Region.LAGRANGE: "lagrange",
+                Region.DEBRA_DELP: "debra_delp"}
+
+
+def moment_of_inertia_ratios(moments_kg_m2: ArrayLike) -> tuple[FloatArray, FloatArray, FloatArray]:
+    r"""``(k_roll, k_pitch, k_yaw)`` from principal moments ``[..., (Ix, Iy, Iz)]`` (paper Nomenclature).
+
+    Raises
+    ------
+    ValueError
+        If any moment is not positive: a point or a line has no defined MOIR.
+    """
+    m = np.asarray(moments_kg_m2, dtype=float)
+    ix, iy, iz = m[..., 0], m[..., 1], m[..., 2]
+    if not np.all(m > 0.0):
+        raise ValueError("every principal moment must be positive to define the MOIR")
+    return (iy - iz) / ix, (ix - iz) / iy, (iy - ix) / iz
+
+
+def roll_yaw_coefficient(k_roll: ArrayLike, k_yaw: ArrayLike) -> FloatArray:
+    r""":math:`b_0 = 1 + 3k_r + k_r k_y`, the s² coefficient of paper eqs. (5), (7) over Ω²."""
+    kr = np.asarray(k_roll, dtype=float)
+    ky = np.asarray(k_yaw, dtype=float)
+    return np.asarray(1.0 + 3.0 * kr + kr * ky)
+
+
+def failing_modes(k_roll: ArrayLike, k_pitch: ArrayLike, k_yaw: ArrayLike) -> IntArray:
+    r"""Bit set of :class:`Mode` that are not stable (0 when the attitude is stable).
+
+    - pitch fails when :math:`k_{pitch} \le 0`;
+    - roll-yaw *divergent* when :math:`k_r k_y \le 0` (a real positive root s²), or when both
+      roots s² are real and positive (:math:`b_0 \le -4\sqrt{k_r k_y}`);
+    - roll-yaw *oscillatory* (growing oscillation, complex s²) when
+      :math:`|b_0| < 4\sqrt{k_r k_y}`.
+    """
+    kr = np.asarray(k_roll, dtype=float)
+    kp = np.asarray(k_pitch, dtype=float)
+    ky = np.asarray(k_yaw, dtype=float)
+    p = kr * ky
+    b0 = roll_yaw_coefficient(kr, ky)
+    root = 4.0 * np.sqrt(np.maximum(p, 0.0))
+    flags = np.where(kp <= 0.0, int(Mode.PITCH), 0)
+    divergent = (p <= 0.0) | (b0 <= -root)
+    oscillatory = (p > 0.0) & (np.abs(b0) < root)
+    oscillatory |= (p > 0.0) & (b0 == root)  # on the boundary: not stable
+    flags = flags | np.where(divergent, int(Mode.ROLL_YAW_DIVERGENT), 0)
+    flags = flags | np.where(oscillatory & ~divergent, int(Mode.ROLL_YAW_OSCILLATORY), 0)
+    return np.asarray(flags, dtype=np.int64)
+
+
+def region(k_roll: ArrayLike, k_pitch: ArrayLike, k_yaw: ArrayLike) -> IntArray:
+    """:class:`Region` code of each point: stable points with k_yaw > 0 are Lagrange, stable
+    points with k_roll < 0 are DeBra-Delp."""
+    flags = failing_modes(k_roll, k_pitch, k_yaw)
+    ky = np.asarray(k_yaw, dtype=float)
+    stable = flags == 0
+    out = np.where(stable & (ky > 0.0), int(Region.LAGRANGE), int(Region.UNSTABLE))
+    out = np.where(stable & (ky < 0.0), int(Region.DEBRA_DELP), out)
+    return np.asarray(out, dtype=np.int64)
+
+
+def pitch_frequency_rad_s(k_pitch: ArrayLike, rate_rad_s: float) -> FloatArray:
+    r"""Linear pitch libration frequency :math:`\Omega\sqrt{3k_{pitch}}` (paper eq. 6); NaN where
+    pitch is not stable."""
+    kp = np.asarray(k_pitch, dtype=float)
+    return np.asarray(np.where(kp > 0.0, rate_rad_s * np.sqrt(np.abs(3.0 * kp)), np.nan))
+
+
+def roll_yaw_frequencies_rad_s(
+    k_roll: ArrayLike, k_yaw: ArrayLike, rate_rad_s: float
+) -> tuple[FloatArray, FloatArray]:
+    r"""The two roll-yaw frequencies :math:`\omega^2 = \Omega^2 (b_0 \pm \sqrt{b_0^2 - 16k_rk_y})/2`
+    (PHYSICS.md §3), higher first; NaN where roll-yaw is not stable."""
+    kr = np.asarray(k_roll, dtype=float)
+    ky = np.asarray(k_yaw, dtype=float)
+    b0 = roll_yaw_coefficient(kr, ky)
+    p = kr * ky
+    disc = b0 * b0 - 16.0 * p
+    ok = (p > 0.0) & (b0 > 0.0) & (disc > 0.0)
+    sq = np.sqrt(np.where(ok, disc, 0.0))
+    w1 = np.sqrt(np.where(ok, (b0 + sq) / 2.0, 0.0)) * rate_rad_s
+    w2 = np.sqrt(np.where(ok, (b0 - sq) / 2.0, 0.0)) * rate_rad_s
+    return np.where(ok, w1, np.nan), np.where(ok, w2, np.nan)
+
+
+def rate_limits_rad_s(
+    k_roll: ArrayLike, k_pitch: ArrayLike, k_yaw: ArrayLike, rate_rad_s: float
+) -> FloatArray:
+    r"""Initial-rate limits ``[roll, pitch, yaw]`` of paper eqs. (11)-(12).
+
+    .. math:: \dot\theta_0 < \Omega\sqrt{3k_{pitch}},\quad
+              \dot\varphi_0 < \Omega\sqrt{4k_{roll}},\quad
+              \dot\psi_0 < \Omega\sqrt{k_{yaw}}
+
+    Zero where the ratio is not positive (no restoring torque). Roll and yaw neglect the
+    roll-yaw coupling: they are the paper's estimates (PHYSICS.md §4).
+    """
+    k = np.stack(
+        [4.0 * np.asarray(k_roll, float), 3.0 * np.asarray(k_pitch, float),
+         np.asarray(k_yaw, float)], axis=-1
+    )
+    return np.asarray(rate_rad_s * np.sqrt(np.maximum(k, 0.0)))
+
+
+def pitch_rate_bound_rad_s(k_pitch: ArrayLike, pitch0_rad: ArrayLike, rate_rad_s: float
+                           ) -> FloatArray:
+    r"""Exact planar pitch bound with an initial angle (PHYSICS.md §4).
+
+    :math:`\tfrac12 I_y\dot\theta^2 - \tfrac12 q\cos 2\theta` is conserved, with
+    :math:`q = \tfrac32\Omega^2(I_x - I_z)` (paper eq. 8 corrected), so the libration stays
+    inside ±90° iff
+
+    .. math:: |\dot\theta_0| < \Omega\sqrt{3k_{pitch}}\,|\cos\theta_0|.
+
+    Eq. (11) is the case θ₀ = 0. Zero where pitch is not stable.
+    """
+    kp = np.asarray(k_pitch, dtype=float)
+    return np.asarray(
+        rate_rad_s * np.sqrt(np.maximum(3.0 * kp, 0.0)) * np.abs(np.cos(pitch0_rad))
+    )
+
+
+def offset_within_limit(angles_rad: ArrayLike) -> BoolArray:
+    """The 90° rule (paper §II.B): GG restores only an offset under 90° about every axis."""
+    a = np.asarray(angles_rad, dtype=float)
+    return np.asarray(np.all(np.abs(a) < math.pi / 2.0, axis=-1))
+
+
+# -- the map --------------------------------------------------------------------------------
+
+
+def oscillatory_boundary_k_yaw(k_roll: ArrayLike) -> FloatArray:
+    r"""The roll-yaw oscillatory boundary :math:`1 + 3k_r + k_rk_y = 4\sqrt{k_rk_y}` in the third
+    quadrant, solved for :math:`k_y`:
+
+    .. math:: k_y = \frac{\left(2 - \sqrt{3 - 3k_r}\right)^2}{k_r},\qquad -\tfrac13 \le k_r < 0.
+    """
+    kr = np.asarray(k_roll, dtype=float)
+    return np.asarray((2.0 - np.sqrt(3.0 - 3.0 * kr)) ** 2 / kr)
+
+
+def _bisect(f: object, lo: float, hi: float) -> float:
+    fn = f  # typed loosely: a scalar function
+    flo = fn(lo)  # type: ignore[operator]
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        fm = fn(mid)  # type: ignore[operator]
+        if (fm > 0) == (flo > 0):
+            lo, flo = mid, fm
+        else:
+            hi = mid
+    return 0.5 * (lo + hi)
+
+
+@dataclass(frozen=True)
+class StabilityMap:
+    r"""Boundaries and regions of the stability map in the physical square :math:`[-1, 1]^2`.
+
+    Every curve is an ``(n, 2)`` array of ``(k_roll, k_yaw)`` points, ready to draw.
+
+    Attributes
+    ----------
+    pitch_boundary
+        :math:`k_y = k_r` (:math:`I_x = I_z`): pitch is stable below it.
+    roll_yaw_divergent_boundaries
+        :math:`k_r = 0` and :math:`k_y = 0`: roll-yaw diverges where :math:`k_rk_y < 0`.
+    roll_yaw_oscillatory_boundary
+        :math:`1 + 3k_r + k_rk_y = 4\sqrt{k_rk_y}` in the third quadrant.
+    lagrange_region, debra_delp_region
+        Closed polygons of the two stable regions.
+    """
+
+    pitch_boundary: FloatArray
+    roll_yaw_divergent_boundaries: tuple[FloatArray, FloatArray]
+    roll_yaw_oscillatory_boundary: FloatArray
+    lagrange_region: FloatArray
+    debra_delp_region: FloatArray
+    debra_delp_corner_k_roll: float
+    debra_delp_bottom_k_roll: float
+
+
+def stability_map(points: int = 200) -> StabilityMap:
+    """Build the stability-map curves with ``points`` samples on the curved boundary."""
+    # corner where the oscillatory curve meets the pitch line: k_r^2 + 7 k_r + 1 = 0
+    kr_a = (-7.0 + math.sqrt(45.0)) / 2.0
+    # bottom, where the curve meets the physical limit k_yaw = -1
+    kr_b = _bisect(lambda x: float(oscillatory_boundary_k_yaw(x)) + 1.0, -0.3, -1e-6)
+    kr_curve = np.linspace(-1.0 / 3.0, kr_b, points)
+    kr_curve[0] = -1.0 / 3.0 + 1e-15
+    curve = np.column_stack([kr_curve, oscillatory_boundary_k_yaw(kr_curve)])
+    curve[0, 1] = 0.0
+    curve[-1, 1] = -1.0
+    # DeBra-Delp polygon: diagonal from origin to the corner, the curve down to k_yaw=-1,
+    # along k_yaw=-1 to k_roll=0, back up k_roll=0.
+    kr_inner = np.linspace(kr_a, kr_b, points)
+    inner = np.column_stack([kr_inner, oscillatory_boundary_k_yaw(kr_inner)])
+    inner[0] = (kr_a, kr_a)
+    inner[-1] = (kr_b, -1.0)
+    debra = np.vstack([[[0.0, 0.0]], inner, [[0.0, -1.0]], [[0.0, 0.0]]])
+    lagrange = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 0.0]])
+    return StabilityMap(
+        pitch_boundary=np.array([[-1.0, -1.0], [1.0, 1.0]]),
+        roll_yaw_divergent_boundaries=(
+            np.array([[0.0, -1.0], [0.0, 1.0]]),
+            np.array([[-1.0, 0.0], [1.0, 0.0]]),
+        ),
+        roll_yaw_oscillatory_boundary=curve,
+        lagrange_region=lagrange,
+        debra_delp_region=debra,
+        debra_delp_corner_k_roll=kr_a,
+        debra_delp_bottom_k_roll=kr_b,
+    )
+
+
+def _distance_to_segments(p: FloatArray, a: FloatArray, b: FloatArray) -> FloatArray:
+    """Distance from points ``p (n, 2)`` to the nearest of segments ``a[j]→b[j] (m, 2)``."""
+    d = b - a  # (m, 2)
+    dd = np.sum(d * d, axis=-1)
+    rel = p[:, None, :] - a[None, :, :]  # (n, m, 2)
+    t = np.clip(np.sum(rel * d[None], axis=-1) / np.where(dd == 0, 1, dd), 0.0, 1.0)
+    diff = rel - t[..., None] * d[None]
+    return np.asarray(np.sqrt(np.min(np.sum(diff * diff, axis=-1), axis=-1)))
+
+
+def stability_margin(k_roll: ArrayLike, k_yaw: ArrayLike, smap: StabilityMap | None = None
+                     ) -> FloatArray:
+    r"""Signed distance on the stability map to the nearest boundary of a stable region.
+
+    The margin is the Euclidean distance in the :math:`(k_{roll}, k_{yaw})` plane from the point
+    to the boundary of the nearest stable region (Lagrange or DeBra-Delp): **positive inside**
+    a stable region (how far the MOIR may move before it leaves it), **negative outside** (how
+    far it must move to become stable). Only stability boundaries count, not the physical edge
+    :math:`|k| = 1`. For the Lagrange region inside, this is
+    :math:`\min(k_y, (k_r - k_y)/\sqrt2)`.
+    """
+    kr = np.atleast_1d(np.asarray(k_roll, dtype=float))
+    ky = np.atleast_1d(np.asarray(k_yaw, dtype=float))
+    shape = np.broadcast(kr, ky).shape
+    kr = np.broadcast_to(kr, shape).ravel()
+    ky = np.broadcast_to(ky, shape).ravel()
+    s2 = math.sqrt(2.0)
+    # Lagrange wedge {k_y > 0, k_r > k_y}
+    inside_l = (ky > 0.0) & (kr > ky)
+    d_in = np.minimum(ky, (kr - ky) / s2)
+    t1 = np.maximum(kr, 0.0)
+    d1 = np.hypot(kr - t1, ky)
+    t2 = np.maximum((kr + ky) / s2, 0.0)
+    d2 = np.hypot(kr - t2 / s2, ky - t2 / s2)
+    s_l = np.where(inside_l, d_in, -np.minimum(d1, d2))
+    # DeBra-Delp sliver, only where it can be nearer than Lagrange
+    m = smap or stability_map(120)
+    poly = m.debra_delp_region
+    lo = poly.min(axis=0)
+    hi = poly.max(axis=0)
+    p = np.column_stack([kr, ky])
+    box_dist = np.hypot(np.maximum(np.maximum(lo[0] - kr, kr - hi[0]), 0.0),
+                        np.maximum(np.maximum(lo[1] - ky, ky - hi[1]), 0.0))
+    need = (s_l <= 0.0) & (box_dist < -s_l)
+    margin = s_l.copy()
+    if np.any(need):
+        q = p[need]
+        # stability boundaries of the sliver: the polygon without its k_yaw = -1 edge
+        a = poly[:-1]
+        b = poly[1:]
+        keep = ~((a[:, 1] == -1.0) & (b[:, 1] == -1.0))
+        dist = _distance_to_segments(q, a[keep], b[keep])
+        kq, yq = q[:, 0], q[:, 1]
+        inside_d = (region(kq, (kq - yq) / (1.0 - kq * yq), yq) == Region.DEBRA_DELP)
+        s_d = np.where(inside_d, dist, -dist)
+        margin[need] = np.maximum(s_l[need], s_d)
+    return margin.reshape(shape)
+
+
+# -- assessment of inertia histories ---------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class Assessment:
+    """Gravity-gradient stability of ``n`` inertia tensors (arrays of leading shape ``(n,)``).
+
+    ``principal_moments_kg_m2`` and ``principal_axes`` follow
+    :func:`orbitwright.physics.mass_properties.principal_axes`; ``principal_axis_offset_rad``
+    is the libration centre ``[roll, pitch, yaw]``. Frequencies are NaN where the mode is not
+    stable.
+    """
+
+    principal_moments_kg_m2: FloatArray
+    principal_axes: FloatArray
+    principal_axis_offset_rad: FloatArray
+    k_roll: FloatArray
+    k_pitch: FloatArray
+    k_yaw: FloatArray
+    failing_modes: IntArray
+    region: IntArray
+    margin: FloatArray
+    pitch_frequency_rad_s: FloatArray
+    roll_yaw_frequencies_rad_s: FloatArray  # (n, 2)
+    rate_limits_rad_s: FloatArray  # (n, 3) roll, pitch, yaw (eqs. 11-12)
+
+    @property
+    def stable(self) -> BoolArray:
+        return np.asarray(self.region != Region.UNSTABLE)
+
+
+def assess(inertia_kg_m2: ArrayLike, rate_rad_s: float, smap: StabilityMap | None = None
+           ) -> Assessment:
+    """Assess the gravity-gradient stability of inertia tensors ``(n, 3, 3)`` about the system
+    CG on a circular orbit of rate ``rate_rad_s``."""
+    # imported here to keep this module free of a cycle with mass_properties
+    from orbitwright.physics.mass_properties import principal_axes, principal_axis_offset_rad
+
+    j = np.asarray(inertia_kg_m2, dtype=float)
+    moments, axes = principal_axes(j)
+    kr, kp, ky = moment_of_inertia_ratios(moments)
+    flags = failing_modes(kr, kp, ky)
+    reg = np.where(flags == 0, np.where(ky > 0, int(Region.LAGRANGE), int(Region.DEBRA_DELP)),
+                   int(Region.UNSTABLE))
+    w1, w2 = roll_yaw_frequencies_rad_s(kr, ky, rate_rad_s)
+    return Assessment(
+        principal_moments_kg_m2=moments,
+        principal_axes=axes,
+        principal_axis_offset_rad=principal_axis_offset_rad(axes),
+        k_roll=kr,
+        k_pitch=kp,
+        k_yaw=ky,
+        failing_modes=flags,
+        region=np.asarray(reg, dtype=np.int64),
+        margin=stability_margin(kr, ky, smap) + 0.0,
+        pitch_frequency_rad_s=pitch_frequency_rad_s(kp, rate_rad_s),
+        roll_yaw_frequencies_rad_s=np.stack([w1, w2], axis=-1),
+        rate_limits_rad_s=rate_limits_rad_s(kr, kp, ky, rate_rad_s),
+    )
+
+
+def mode_names(flags: int) -> list[str]:
+    """Names of the failing modes in a :func:`failing_modes` bit set."""
+    return [name for mode, name in MODE_NAMES.items() if flags & mode]

@@ -1,0 +1,68 @@
+"""Plan document → physics objects (SI units, radians)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from orbitwright.physics import construction as cs
+from orbitwright.physics import mass_properties as mp
+from orbitwright.physics.orbit import CircularOrbit
+from orbitwright.physics.rotations import dcm_from_euler321
+from orbitwright.plan import schema as s
+
+
+def orbit(o: s.Orbit) -> CircularOrbit:
+    """The circular orbit of a plan."""
+    return CircularOrbit(o.altitude_km * 1e3, math.radians(o.inclination_deg))
+
+
+def _axes_from_rotation(rotation_deg: s.Vec3) -> np.ndarray:
+    # columns = the component's axes in structure coordinates = C_CSᵀ
+    return np.asarray(dcm_from_euler321(np.radians(rotation_deg)).T)
+
+
+def body(c: s.Component) -> mp.Body:
+    """The physics body of a plan component."""
+    if isinstance(c, s.PointComponent):
+        return mp.PointMass(c.mass_kg, np.array(c.position_m, dtype=float))
+    if isinstance(c, s.RodComponent):
+        return mp.Rod(c.mass_kg, np.array(c.start_m, dtype=float), np.array(c.end_m, dtype=float))
+    if isinstance(c, s.BoxComponent):
+        return mp.box(c.mass_kg, c.position_m, c.size_m, _axes_from_rotation(c.rotation_deg))
+    if isinstance(c, s.PlateComponent):
+        axes = mp.axes_with_normal(s.axis_vector(c.normal)) @ _axes_from_rotation(c.rotation_deg)
+        return mp.plate(c.mass_kg, c.position_m, c.size_m, axes)
+    return mp.explicit_inertia(c.mass_kg, c.position_m, c.inertia_kg_m2)
+
+
+def action(a: s.Action) -> cs.Action:
+    """The physics action of a plan action."""
+    if isinstance(a, s.AddAction):
+        return cs.Add(a.component.id, body(a.component))
+    if isinstance(a, s.RemoveAction):
+        return cs.Remove(a.component_id)
+    if isinstance(a, s.MoveAction):
+        return cs.Move(a.component_id, np.array(a.path_m, dtype=float), a.speed_m_s)
+    if isinstance(a, s.ExtendAction):
+        return cs.Extend(a.component_id, a.to_length_m, a.speed_m_s)
+    if isinstance(a, s.RotateAction):
+        return cs.Rotate(
+            a.component_id, np.array(s.axis_vector(a.axis)), np.array(a.pivot_m, dtype=float),
+            math.radians(a.angle_deg), math.radians(a.rate_deg_s),
+        )
+    return cs.Wait(a.duration_s)
+
+
+def sequence(plan: s.Plan) -> cs.ConstructionSequence:
+    """The construction sequence of a plan.
+
+    Raises
+    ------
+    orbitwright.physics.construction.SequenceError
+        With the location of the offending field in the plan.
+    """
+    initial = {c.id: body(c) for c in plan.components}
+    steps = [cs.Step(st.name, tuple(action(a) for a in st.actions)) for st in plan.steps]
+    return cs.ConstructionSequence(initial, steps)
