@@ -20,10 +20,10 @@ run: $(STAMP)
 	$(BIN)/uvicorn orbitwright.api:app --host $(HOST) --port $(PORT)
 
 lint: $(STAMP)
-	$(BIN)/ruff check backend tests bench
+	$(BIN)/ruff check --config backend/pyproject.toml backend tests bench
 
 typecheck: $(STAMP)
-	$(BIN)/mypy backend/src
+	$(BIN)/mypy --config-file backend/pyproject.toml backend/src
 
 pytest: $(STAMP)
 	$(BIN)/pytest -q tests

@@ -56,6 +56,20 @@ IntArray = NDArray[np.int64]
 _EYE = np.eye(3)
 
 
+def _cross(a: FloatArray, b: FloatArray) -> FloatArray:
+    """Row-wise cross product of ``(n, 3)`` arrays (``numpy.cross`` without its overhead)."""
+    out = np.empty(np.broadcast_shapes(a.shape, b.shape))
+    out[..., 0] = a[..., 1] * b[..., 2] - a[..., 2] * b[..., 1]
+    out[..., 1] = a[..., 2] * b[..., 0] - a[..., 0] * b[..., 2]
+    out[..., 2] = a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
+    return out
+
+
+def _matvec(m: FloatArray, v: FloatArray) -> FloatArray:
+    """Row-wise ``m @ v`` for ``(n, 3, 3)`` and ``(n, 3)``."""
+    return np.asarray((m @ v[..., None])[..., 0])
+
+
 # -- actions ---------------------------------------------------------------------------------
 
 
@@ -249,16 +263,15 @@ class _RotateMotion(_Motion):
         self.duration_s = abs(self.angle_rad) / self.rate_rad_s
 
     def state(self, tau: FloatArray) -> PartState:
-        n = tau.shape[0]
         alpha = self.sign * self.rate_rad_s * np.minimum(tau, self.duration_s)
         r = rotation_matrix(self.u, alpha)  # (n, 3, 3)
         r0 = self.body.cg_m - self.pivot_m
-        arm = np.einsum("nij,j->ni", r, r0)
+        arm = r @ r0
         c = self.pivot_m + arm
         moving = tau < self.duration_s
         w = np.where(moving[:, None], self.sign * self.rate_rad_s * self.u, 0.0)
-        v = np.cross(w, arm)
-        a = np.cross(w, v)
+        v = _cross(w, arm)
+        a = _cross(w, v)
         j0 = self.body.inertia_cg_kg_m2
         j = r @ j0 @ np.swapaxes(r, -1, -2)
         wx = skew(w)
@@ -277,7 +290,8 @@ class Configuration:
     """Composite mass properties at ``n`` instants (structure frame, SI).
 
     ``inertia_kg_m2`` is about the instantaneous system CG; ``relative_momentum_kg_m2_s`` is
-    **h** of PHYSICS.md §5 about that CG; the ``*_rate`` fields are body-frame time derivatives.
+    **h** of PHYSICS.md §5 about that CG; the ``*_rate`` fields are body-frame time derivatives
+    (``None`` when not computed: :meth:`ConstructionSequence.sample` leaves them out).
     """
 
     t_s: FloatArray
@@ -286,9 +300,9 @@ class Configuration:
     cg_m: FloatArray
     cg_velocity_m_s: FloatArray
     inertia_kg_m2: FloatArray
-    inertia_rate_kg_m2_s: FloatArray
+    inertia_rate_kg_m2_s: FloatArray | None
     relative_momentum_kg_m2_s: FloatArray
-    relative_momentum_rate_n_m: FloatArray
+    relative_momentum_rate_n_m: FloatArray | None
 
     @property
     def base_offset_m(self) -> FloatArray:
@@ -299,12 +313,6 @@ class Configuration:
     def base_velocity_m_s(self) -> FloatArray:
         """Velocity of the base body relative to the system CG (eq. 20)."""
         return -self.cg_velocity_m_s
-
-
-def _concat(parts: Sequence[Configuration]) -> Configuration:
-    return Configuration(
-        *(np.concatenate([getattr(p, f) for p in parts]) for f in Configuration.__dataclass_fields__)
-    )
 
 
 @dataclass
@@ -349,7 +357,9 @@ class ConstructionSequence:
 
     def __init__(self, initial: Mapping[str, Body], steps: Sequence[Step]) -> None:
         if not initial:
-            raise SequenceError(("components",), "the structure at t = 0 needs at least one component")
+            raise SequenceError(
+                ("components",), "the structure at t = 0 needs at least one component"
+            )
         self.initial: dict[str, Body] = dict(initial)
         self.steps: list[Step] = list(steps)
         self._prepared: list[_PreparedStep] = []
@@ -530,10 +540,10 @@ class ConstructionSequence:
             second_rate += s.inertia_rate_kg_m2_s + s.mass_kg * (
                 2.0 * cv[:, None, None] * _EYE - outer - np.swapaxes(outer, -1, -2)
             )
-            h += s.mass_kg * np.cross(s.cg_m, s.cg_velocity_m_s)
-            h += np.einsum("nij,nj->ni", s.inertia_kg_m2, s.rate_rad_s)
-            h_rate += s.mass_kg * np.cross(s.cg_m, s.cg_acceleration_m_s2)
-            h_rate += np.einsum("nij,nj->ni", s.inertia_rate_kg_m2_s, s.rate_rad_s)
+            h += s.mass_kg * _cross(s.cg_m, s.cg_velocity_m_s)
+            h += _matvec(s.inertia_kg_m2, s.rate_rad_s)
+            h_rate += s.mass_kg * _cross(s.cg_m, s.cg_acceleration_m_s2)
+            h_rate += _matvec(s.inertia_rate_kg_m2_s, s.rate_rad_s)
         cg_v = first_rate / mass[:, None]
         cg_a = first_acc / mass[:, None]
         if states:
@@ -542,27 +552,57 @@ class ConstructionSequence:
             inertia_rate = second_rate - mass[:, None, None] * (
                 2.0 * cvv[:, None, None] * _EYE - outer - np.swapaxes(outer, -1, -2)
             )
-            h = h - mass[:, None] * np.cross(cg, cg_v)
-            h_rate = h_rate - mass[:, None] * np.cross(cg, cg_a)
+            h = h - mass[:, None] * _cross(cg, cg_v)
+            h_rate = h_rate - mass[:, None] * _cross(cg, cg_a)
         else:
             inertia_rate = second_rate
         return Configuration(t, idx, mass, cg, cg_v, inertia, inertia_rate, h, h_rate)
 
     def sample(self, samples_per_step: int) -> Configuration:
         """The structure at t = 0, then ``samples_per_step`` evenly spaced instants of every
-        step from its start to its end inclusive (one instant for a step of zero duration)."""
+        step from its start to its end inclusive (one instant for a step of zero duration).
+
+        Vectorised over the whole history (the static parts of every step are broadcast, each
+        moving part adds its own samples), so a 10,000-instant history costs a few
+        milliseconds. The rate fields are not computed (``None``); use :meth:`evaluate` for them.
+        """
         if samples_per_step < 2:
             raise ValueError("samples_per_step must be at least 2")
-        parts = [self.initial_configuration()]
-        for p in self._prepared:
-            n = samples_per_step if p.duration_s > 0 else 1
-            parts.append(self.evaluate(p.index, np.linspace(0.0, p.duration_s, n)))
-        return _concat(parts)
+        steps = self._prepared
+        counts = np.array([1] + [samples_per_step if p.duration_s > 0 else 1 for p in steps])
+        offsets = np.concatenate([[0], np.cumsum(counts)])
+        n = int(offsets[-1])
+        m0, f0, s0 = _sums(list(self.initial.values()))
+        mass = np.repeat(np.array([m0] + [p.static_mass for p in steps]), counts)
+        first = np.repeat(np.array([f0] + [p.static_first for p in steps]), counts, axis=0)
+        second = np.repeat(np.array([s0] + [p.static_second for p in steps]), counts, axis=0)
+        idx = np.repeat(np.arange(-1, len(steps), dtype=np.int64), counts)
+        t = np.zeros(n)
+        first_rate = np.zeros((n, 3))
+        h = np.zeros((n, 3))
+        for k, p in enumerate(steps):
+            sl = slice(int(offsets[k + 1]), int(offsets[k + 2]))
+            tau = np.linspace(0.0, p.duration_s, int(counts[k + 1]))
+            t[sl] = p.start_s + tau
+            for mo in p.motions:
+                st = mo.state(tau)
+                mass[sl] += st.mass_kg
+                first[sl] += st.mass_kg * st.cg_m
+                second[sl] += st.inertia_kg_m2 + parallel_axis(st.mass_kg, st.cg_m)
+                first_rate[sl] += st.mass_kg * st.cg_velocity_m_s
+                h[sl] += st.mass_kg * _cross(st.cg_m, st.cg_velocity_m_s)
+                h[sl] += _matvec(st.inertia_kg_m2, st.rate_rad_s)
+        cg = first / mass[:, None]
+        inertia = second - parallel_axis(mass, cg)
+        inertia = 0.5 * (inertia + np.swapaxes(inertia, -1, -2))
+        cg_v = first_rate / mass[:, None]
+        h = h - mass[:, None] * _cross(cg, cg_v)
+        return Configuration(t, idx, mass, cg, cg_v, inertia, None, h, None)
 
     def locate(self, t_s: float) -> tuple[int, float]:
         """``(step_index, tau_s)`` of absolute time ``t_s`` (the later step at a boundary;
         past the end, the last step at its end)."""
-        if not self._prepared or t_s <= 0.0 and self._prepared[0].duration_s == 0.0:
+        if not self._prepared or (t_s <= 0.0 and self._prepared[0].duration_s == 0.0):
             return (0 if self._prepared else -1), 0.0
         starts = self.step_start_s
         k = int(np.searchsorted(starts, t_s, side="right") - 1)

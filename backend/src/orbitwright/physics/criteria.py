@@ -112,7 +112,7 @@ def initial_rate(assessment: Assessment, angles_rad: NDArray[np.float64],
     rates = np.abs(np.asarray(rates_rad_s, dtype=float))
     with np.errstate(divide="ignore", invalid="ignore"):
         ratio = np.where(rates == 0.0, 0.0, rates / lim)
-    axis = int(np.argmax(ratio))
+    axis = int(np.argmax(ratio)) if np.any(ratio > 0.0) else 1  # no rate: report pitch
     name = ("roll", "pitch", "yaw")[axis]
     value, limit = math.degrees(float(rates[axis])), math.degrees(float(lim[axis]))
     status: Status = "pass" if ratio[axis] < 1.0 else "fail"
@@ -132,30 +132,26 @@ def share_stable(t_s: NDArray[np.float64], step_index: NDArray[np.int64],
     is placed where the margin changes sign. A step of zero duration counts by its one sample
     (in the per-step share only).
     """
+    t = np.asarray(t_s, dtype=float)
+    k = np.asarray(step_index)
+    m = np.asarray(margin, dtype=float)
+    steps = np.unique(k[k >= 0])
+    # intervals between consecutive samples of the same step
+    same = (k[1:] == k[:-1]) & (k[1:] >= 0)
+    dt = np.where(same, np.diff(t), 0.0)
+    m0, m1 = m[:-1], m[1:]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        cross = np.where(m0 != m1, m0 / (m0 - m1), 0.0)
+    frac = np.where((m0 > 0) & (m1 > 0), 1.0,
+                    np.where((m0 <= 0) & (m1 <= 0), 0.0, np.where(m0 > 0, cross, 1.0 - cross)))
+    owner = np.where(same, k[1:], -1)
+    size = int(steps.max()) + 1 if steps.size else 0
+    dur = np.bincount(owner[same], weights=dt[same], minlength=size)
+    stable = np.bincount(owner[same], weights=(frac * dt)[same], minlength=size)
+    first_sample = np.searchsorted(k, steps, side="left")  # samples are in step order
     per_step: dict[int, float] = {}
-    total_t = 0.0
-    total_stable = 0.0
-    for k in np.unique(step_index[step_index >= 0]):
-        sel = np.flatnonzero(step_index == k)
-        t = t_s[sel]
-        m = margin[sel]
-        dt = np.diff(t)
-        dur = float(dt.sum())
-        if dur <= 0.0:
-            per_step[int(k)] = float(m[0] > 0.0)
-            continue
-        m0, m1 = m[:-1], m[1:]
-        with np.errstate(divide="ignore", invalid="ignore"):
-            cross = np.where(m0 != m1, m0 / (m0 - m1), 0.0)
-        frac = np.where((m0 > 0) & (m1 > 0), 1.0,
-                        np.where((m0 <= 0) & (m1 <= 0), 0.0,
-                                 np.where(m0 > 0, cross, 1.0 - cross)))
-        stable_t = float(np.sum(frac * dt))
-        per_step[int(k)] = stable_t / dur
-        total_t += dur
-        total_stable += stable_t
-    if total_t > 0.0:
-        overall = total_stable / total_t
-    else:
-        overall = float(np.mean(margin > 0.0))
+    for s, i in zip(steps.tolist(), first_sample.tolist(), strict=True):
+        per_step[s] = float(stable[s] / dur[s]) if dur[s] > 0.0 else float(m[i] > 0.0)
+    total = float(dur.sum())
+    overall = float(stable.sum() / total) if total > 0.0 else float(np.mean(m > 0.0))
     return overall, per_step

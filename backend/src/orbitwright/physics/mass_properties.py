@@ -18,7 +18,8 @@ Shapes (own-CG inertia in the shape's local axes; Meriam & Kraige, *Dynamics*, A
 point         :math:`\mathbf{J} = 0`
 rod           slender uniform rod of length L along unit vector u:
               :math:`\mathbf{J} = \tfrac{mL^2}{12}(E - \mathbf{u}\mathbf{u}^T)`
-box           solid cuboid a×b×c: :math:`J = \tfrac{m}{12}\operatorname{diag}(b^2+c^2, a^2+c^2, a^2+b^2)`
+box           solid cuboid a×b×c:
+              :math:`J = \tfrac{m}{12}\operatorname{diag}(b^2+c^2, a^2+c^2, a^2+b^2)`
 plate         thin rectangle a×b in its local x-y plane:
               :math:`J = \tfrac{m}{12}\operatorname{diag}(b^2, a^2, a^2+b^2)`
 inertia       an explicit tensor about the body's own CG
@@ -148,7 +149,10 @@ class Rod:
 
 
 def rod_inertia(mass_kg: ArrayLike, span_m: ArrayLike) -> FloatArray:
-    r"""Inertia of a slender uniform rod about its CG, :math:`\tfrac{m}{12}(L^2 E - \mathbf{d}\mathbf{d}^T)`.
+    r"""Inertia of a slender uniform rod about its CG.
+
+    .. math:: J = \tfrac{m}{12}(L^2 E - \mathbf{d}\mathbf{d}^T)
+
 
     ``span_m`` is the vector from start to end, shape ``(..., 3)``; ``mass_kg`` broadcasts
     against its leading dimensions.
@@ -301,6 +305,60 @@ symmetric structure with two equal moments keeps its structure axes as principal
 of an arbitrary pair chosen by round-off."""
 
 
+def symmetric_eigen(a: ArrayLike, rel_tol: float = 1e-15, max_sweeps: int = 12
+                    ) -> tuple[FloatArray, FloatArray]:
+    r"""Eigenvalues and eigenvectors of symmetric 3×3 matrices by cyclic Jacobi rotations.
+
+    Each rotation in the (p, q) plane annihilates :math:`a_{pq}` with the smallest angle
+    (Golub & Van Loan, *Matrix Computations*, §8.5; Press et al., *Numerical Recipes*, §11.1):
+
+    .. math:: \theta = \frac{a_{qq} - a_{pp}}{2a_{pq}},\quad
+              t = \frac{\operatorname{sgn}\theta}{|\theta| + \sqrt{\theta^2 + 1}},\quad
+              c = \frac{1}{\sqrt{t^2+1}},\ s = tc.
+
+    Vectorised over a batch, it is several times faster than LAPACK's per-matrix ``eigh`` on
+    many small matrices, and a nearly diagonal matrix keeps eigenvectors next to the
+    coordinate axes (exactly the axes when it is diagonal). Sweeps stop when every product is
+    below ``rel_tol`` of the Frobenius norm (quadratic convergence: 3-5 sweeps).
+
+    Returns ``(w, v)`` with ``a @ v[..., :, k] = w[..., k] v[..., :, k]`` (not sorted).
+    """
+    src = np.asarray(a, dtype=float)
+    shape = src.shape
+    flat = src.reshape(-1, 3, 3)
+    # the six distinct entries as contiguous 1-D arrays: e[(i, j)] for i <= j
+    e = {(i, j): flat[:, i, j].copy() for i in range(3) for j in range(i, 3)}
+    v = [[np.full(flat.shape[0], 1.0 if i == j else 0.0) for j in range(3)] for i in range(3)]
+    scale2 = sum((2.0 if i != j else 1.0) * x * x for (i, j), x in e.items())
+    for _ in range(max_sweeps):
+        off = e[0, 1] ** 2 + e[0, 2] ** 2 + e[1, 2] ** 2
+        if not np.any(off > rel_tol * rel_tol * scale2):
+            break
+        for p, q, r in ((0, 1, 2), (0, 2, 1), (1, 2, 0)):
+            apq = e[p, q]
+            nz = apq != 0.0
+            if not np.any(nz):
+                continue
+            with np.errstate(over="ignore", divide="ignore"):
+                theta = (e[q, q] - e[p, p]) / (2.0 * np.where(nz, apq, 1.0))
+                t = np.where(theta >= 0, 1.0, -1.0) / (np.abs(theta) + np.hypot(theta, 1.0))
+            t = np.where(nz, t, 0.0)
+            c = 1.0 / np.sqrt(t * t + 1.0)
+            sn = t * c
+            rp, rq = (min(r, p), max(r, p)), (min(r, q), max(r, q))
+            arp, arq = e[rp], e[rq]
+            e[p, p] = e[p, p] - t * apq
+            e[q, q] = e[q, q] + t * apq
+            e[p, q] = np.zeros_like(apq)
+            e[rp], e[rq] = c * arp - sn * arq, sn * arp + c * arq
+            for row in v:
+                vp, vq = row[p], row[q]
+                row[p], row[q] = c * vp - sn * vq, sn * vp + c * vq
+    w = np.stack([e[0, 0], e[1, 1], e[2, 2]], axis=-1)
+    vec = np.stack([np.stack(row, axis=-1) for row in v], axis=-2)
+    return w.reshape(shape[:-1]), vec.reshape(shape)
+
+
 def principal_axes(inertia_kg_m2: ArrayLike) -> tuple[FloatArray, FloatArray]:
     r"""Principal moments and axes, each assigned to the structure axis it lies closest to.
 
@@ -326,7 +384,7 @@ def principal_axes(inertia_kg_m2: ArrayLike) -> tuple[FloatArray, FloatArray]:
     off = ~np.eye(3, dtype=bool)
     small = off & (np.abs(j) <= ROUNDOFF_PRODUCT_RATIO * np.abs(tr))
     j = np.where(small, 0.0, j)
-    w, v = np.linalg.eigh(j)
+    w, v = symmetric_eigen(j)
     # score of each permutation: prod |v[k, perm[k]]|
     absv = np.abs(v)
     scores = np.prod(absv[..., np.arange(3)[None, :], _PERMS], axis=-1)  # (..., 6)

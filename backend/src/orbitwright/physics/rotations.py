@@ -86,7 +86,7 @@ def rotation_matrix(axis: ArrayLike, angle_rad: ArrayLike) -> FloatArray:
     k2 = k @ k
     s = np.sin(alpha)[..., None, None]
     c = np.cos(alpha)[..., None, None]
-    return np.eye(3) + s * k + (1.0 - c) * k2
+    return np.asarray(np.eye(3) + s * k + (1.0 - c) * k2)
 
 
 def skew(v: ArrayLike) -> FloatArray:
@@ -150,7 +150,9 @@ def quaternion_from_dcm(dcm: ArrayLike) -> FloatArray:
 def dcm_from_quaternion(q: ArrayLike) -> FloatArray:
     r"""DCM of a scalar-first quaternion (Markley & Crassidis 2014, eq. 2.125).
 
-    .. math:: C = (q_0^2 - \mathbf{q}^T\mathbf{q}) I + 2\mathbf{q}\mathbf{q}^T - 2 q_0 [\mathbf{q}]_\times
+    .. math::
+        C = (q_0^2 - \mathbf{q}^T\mathbf{q}) I + 2\mathbf{q}\mathbf{q}^T
+            - 2 q_0 [\mathbf{q}]_\times
     """
     qq = np.asarray(q, dtype=float)
     qq = qq / np.linalg.norm(qq, axis=-1, keepdims=True)

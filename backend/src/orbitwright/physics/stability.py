@@ -24,6 +24,8 @@ assessed in one call.
 
 from __future__ import annotations
 
+import functools
+import itertools
 import math
 from dataclasses import dataclass
 from enum import IntEnum
@@ -62,7 +64,9 @@ REGION_NAMES = {Region.UNSTABLE: "unstable", Region.LAGRANGE: "lagrange",
 
 
 def moment_of_inertia_ratios(moments_kg_m2: ArrayLike) -> tuple[FloatArray, FloatArray, FloatArray]:
-    r"""``(k_roll, k_pitch, k_yaw)`` from principal moments ``[..., (Ix, Iy, Iz)]`` (paper Nomenclature).
+    r"""``(k_roll, k_pitch, k_yaw)`` from principal moments ``[..., (Ix, Iy, Iz)]``.
+
+    Paper Nomenclature (:math:`k_x, k_y, k_z`); PHYSICS.md §2.
 
     Raises
     ------
@@ -198,20 +202,7 @@ def oscillatory_boundary_k_yaw(k_roll: ArrayLike) -> FloatArray:
     return np.asarray((2.0 - np.sqrt(3.0 - 3.0 * kr)) ** 2 / kr)
 
 
-def _bisect(f: object, lo: float, hi: float) -> float:
-    fn = f  # typed loosely: a scalar function
-    flo = fn(lo)  # type: ignore[operator]
-    for _ in range(200):
-        mid = 0.5 * (lo + hi)
-        fm = fn(mid)  # type: ignore[operator]
-        if (fm > 0) == (flo > 0):
-            lo, flo = mid, fm
-        else:
-            hi = mid
-    return 0.5 * (lo + hi)
-
-
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class StabilityMap:
     r"""Boundaries and regions of the stability map in the physical square :math:`[-1, 1]^2`.
 
@@ -238,12 +229,23 @@ class StabilityMap:
     debra_delp_bottom_k_roll: float
 
 
+@functools.lru_cache(maxsize=8)
 def stability_map(points: int = 200) -> StabilityMap:
-    """Build the stability-map curves with ``points`` samples on the curved boundary."""
-    # corner where the oscillatory curve meets the pitch line: k_r^2 + 7 k_r + 1 = 0
+    r"""Build the stability-map curves with ``points`` samples on the curved boundary.
+
+    Two corners of the DeBra-Delp sliver have closed forms:
+
+    - where the oscillatory curve meets the pitch line :math:`k_y = k_r`:
+      :math:`k_r^2 + 7k_r + 1 = 0`, :math:`k_r = (-7 + \sqrt{45})/2 \approx -0.1459`;
+    - where it meets the physical limit :math:`k_y = -1`: with :math:`u = \sqrt{3 - 3k_r}`,
+      :math:`2u^2 - 12u + 15 = 0`, :math:`u = 3 - \sqrt6/2`, :math:`k_r = 1 - u^2/3 \approx
+      -0.0505`.
+
+    The result is cached and its arrays are read-only.
+    """
     kr_a = (-7.0 + math.sqrt(45.0)) / 2.0
-    # bottom, where the curve meets the physical limit k_yaw = -1
-    kr_b = _bisect(lambda x: float(oscillatory_boundary_k_yaw(x)) + 1.0, -0.3, -1e-6)
+    u = 3.0 - math.sqrt(6.0) / 2.0
+    kr_b = 1.0 - u * u / 3.0
     kr_curve = np.linspace(-1.0 / 3.0, kr_b, points)
     kr_curve[0] = -1.0 / 3.0 + 1e-15
     curve = np.column_stack([kr_curve, oscillatory_boundary_k_yaw(kr_curve)])
@@ -257,6 +259,8 @@ def stability_map(points: int = 200) -> StabilityMap:
     inner[-1] = (kr_b, -1.0)
     debra = np.vstack([[[0.0, 0.0]], inner, [[0.0, -1.0]], [[0.0, 0.0]]])
     lagrange = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 0.0]])
+    for arr in (curve, debra, lagrange):
+        arr.setflags(write=False)
     return StabilityMap(
         pitch_boundary=np.array([[-1.0, -1.0], [1.0, 1.0]]),
         roll_yaw_divergent_boundaries=(
@@ -279,6 +283,85 @@ def _distance_to_segments(p: FloatArray, a: FloatArray, b: FloatArray) -> FloatA
     t = np.clip(np.sum(rel * d[None], axis=-1) / np.where(dd == 0, 1, dd), 0.0, 1.0)
     diff = rel - t[..., None] * d[None]
     return np.asarray(np.sqrt(np.min(np.sum(diff * diff, axis=-1), axis=-1)))
+
+
+_GROUP = 8
+"""Fine boundary segments under each coarse chord in the two-level distance search."""
+
+
+@dataclass(frozen=True, eq=False)
+class _Boundary:
+    """The DeBra-Delp stability boundary (the sliver's polygon without the physical edge
+    k_yaw = -1) as fine segments, grouped under coarse chords for a two-level search."""
+
+    fine_a: FloatArray  # (m, 2)
+    fine_b: FloatArray
+    coarse_a: FloatArray  # (g, 2)
+    coarse_b: FloatArray
+    groups: IntArray  # (g, _GROUP): the fine segments under each chord
+    hausdorff: float  # bound on |distance to the fine - distance to the coarse polyline|
+
+
+@functools.lru_cache(maxsize=8)
+def _debra_boundary(m: StabilityMap) -> _Boundary:
+    poly = m.debra_delp_region  # origin, corner, curve…, bottom, (0, -1), origin
+    lines_a = np.array([poly[0], poly[-2]])  # pitch line origin→corner; k_roll = 0 line
+    lines_b = np.array([poly[1], poly[-1]])
+    curve = poly[1:-2]  # corner … bottom: the oscillatory boundary
+    fa = np.vstack([lines_a, curve[:-1]])
+    fb = np.vstack([lines_b, curve[1:]])
+    n_curve = len(curve) - 1
+    cut = np.unique(np.concatenate([np.arange(0, n_curve, _GROUP), [n_curve]]))
+    ca = np.vstack([lines_a, curve[cut[:-1]]])
+    cb = np.vstack([lines_b, curve[cut[1:]]])
+    groups = [np.full(_GROUP, 0), np.full(_GROUP, 1)]
+    groups += [2 + np.minimum(np.arange(lo, lo + _GROUP), hi - 1)
+               for lo, hi in itertools.pairwise(cut)]
+    # Hausdorff distance between the two polylines, both ways, on densely sampled points
+    u = np.linspace(0.0, 1.0, 33)[:, None]
+    dense_f = (fa[:, None, :] * (1 - u) + fb[:, None, :] * u).reshape(-1, 2)
+    dense_c = (ca[:, None, :] * (1 - u) + cb[:, None, :] * u).reshape(-1, 2)
+    h = max(float(np.max(_distance_to_segments(dense_f, ca, cb))),
+            float(np.max(_distance_to_segments(dense_c, fa, fb))))
+    return _Boundary(fa, fb, ca, cb, np.array(groups), 1.01 * h + 1e-15)
+
+
+def _segment_distance2(px: FloatArray, py: FloatArray, a: FloatArray, b: FloatArray
+                       ) -> FloatArray:
+    """Squared distance from points ``(px, py)`` to segments ``a→b`` (``(..., 2)``, broadcast
+    against the points' shape)."""
+    ax, ay = a[..., 0], a[..., 1]
+    dx, dy = b[..., 0] - ax, b[..., 1] - ay
+    rx, ry = px - ax, py - ay
+    dd = dx * dx + dy * dy
+    t = np.clip((rx * dx + ry * dy) / np.where(dd == 0, 1, dd), 0.0, 1.0)
+    ex, ey = rx - t * dx, ry - t * dy
+    return np.asarray(ex * ex + ey * ey)
+
+
+def _distance_to_boundary(p: FloatArray, bd: _Boundary) -> FloatArray:
+    """Exact distance from points ``(n, 2)`` to the fine boundary.
+
+    The coarse chords are measured first; the fine segments under the two nearest chords are
+    then measured exactly. The true nearest segment lies under a chord within twice the
+    Hausdorff bound of the nearest chord; points with more than two such chords fall back to
+    the full search.
+    """
+    px, py = p[:, :1], p[:, 1:]
+    dc = np.sqrt(_segment_distance2(px, py, bd.coarse_a[None], bd.coarse_b[None]))  # (n, g)
+    rows = np.arange(len(p))
+    first = np.argmin(dc, axis=1)
+    dmin = dc[rows, first]
+    dc2 = dc.copy()
+    dc2[rows, first] = np.inf
+    second = np.argmin(dc2, axis=1)
+    within = np.sum(dc <= (dmin + 2.0 * bd.hausdorff)[:, None], axis=1)
+    seg = np.concatenate([bd.groups[first], bd.groups[second]], axis=1)  # (n, 2G)
+    dist = np.sqrt(np.min(_segment_distance2(px, py, bd.fine_a[seg], bd.fine_b[seg]), axis=1))
+    over = within > 2
+    if np.any(over):
+        dist[over] = _distance_to_segments(p[over], bd.fine_a, bd.fine_b)
+    return np.asarray(dist)
 
 
 def stability_margin(k_roll: ArrayLike, k_yaw: ArrayLike, smap: StabilityMap | None = None
@@ -306,28 +389,18 @@ def stability_margin(k_roll: ArrayLike, k_yaw: ArrayLike, smap: StabilityMap | N
     t2 = np.maximum((kr + ky) / s2, 0.0)
     d2 = np.hypot(kr - t2 / s2, ky - t2 / s2)
     s_l = np.where(inside_l, d_in, -np.minimum(d1, d2))
-    # DeBra-Delp sliver, only where it can be nearer than Lagrange
-    m = smap or stability_map(120)
-    poly = m.debra_delp_region
-    lo = poly.min(axis=0)
-    hi = poly.max(axis=0)
-    p = np.column_stack([kr, ky])
-    box_dist = np.hypot(np.maximum(np.maximum(lo[0] - kr, kr - hi[0]), 0.0),
-                        np.maximum(np.maximum(lo[1] - ky, ky - hi[1]), 0.0))
-    need = (s_l <= 0.0) & (box_dist < -s_l)
+    # DeBra-Delp sliver, only where it can be nearer than Lagrange: its stability boundaries
+    # are the polygon without the physical edge k_yaw = -1.
+    bd = _debra_boundary(smap or stability_map(120))
     margin = s_l.copy()
-    if np.any(need):
-        q = p[need]
-        # stability boundaries of the sliver: the polygon without its k_yaw = -1 edge
-        a = poly[:-1]
-        b = poly[1:]
-        keep = ~((a[:, 1] == -1.0) & (b[:, 1] == -1.0))
-        dist = _distance_to_segments(q, a[keep], b[keep])
-        kq, yq = q[:, 0], q[:, 1]
-        inside_d = (region(kq, (kq - yq) / (1.0 - kq * yq), yq) == Region.DEBRA_DELP)
-        s_d = np.where(inside_d, dist, -dist)
-        margin[need] = np.maximum(s_l[need], s_d)
-    return margin.reshape(shape)
+    cand = np.flatnonzero(s_l <= 0.0)
+    if cand.size:
+        p = np.column_stack([kr[cand], ky[cand]])
+        dist = _distance_to_boundary(p, bd)
+        kq, yq = p[:, 0], p[:, 1]
+        inside_d = region(kq, (kq - yq) / (1.0 - kq * yq), yq) == Region.DEBRA_DELP
+        margin[cand] = np.maximum(s_l[cand], np.where(inside_d, dist, -dist))
+    return np.asarray(margin.reshape(shape))
 
 
 # -- assessment of inertia histories ---------------------------------------------------------
@@ -364,11 +437,26 @@ class Assessment:
 def assess(inertia_kg_m2: ArrayLike, rate_rad_s: float, smap: StabilityMap | None = None
            ) -> Assessment:
     """Assess the gravity-gradient stability of inertia tensors ``(n, 3, 3)`` about the system
-    CG on a circular orbit of rate ``rate_rad_s``."""
+    CG on a circular orbit of rate ``rate_rad_s``.
+
+    Runs of identical consecutive tensors (a structure at rest during a wait) are assessed
+    once and broadcast back.
+    """
+    j = np.asarray(inertia_kg_m2, dtype=float)
+    flat = j.reshape(len(j), 9)
+    new_run = np.ones(len(j), dtype=bool)
+    new_run[1:] = np.any(flat[1:] != flat[:-1], axis=1)
+    if not np.all(new_run):
+        inverse = np.cumsum(new_run) - 1
+        a = _assess_unique(j[new_run], rate_rad_s, smap)
+        return Assessment(**{f: getattr(a, f)[inverse] for f in Assessment.__dataclass_fields__})
+    return _assess_unique(j, rate_rad_s, smap)
+
+
+def _assess_unique(j: FloatArray, rate_rad_s: float, smap: StabilityMap | None) -> Assessment:
     # imported here to keep this module free of a cycle with mass_properties
     from orbitwright.physics.mass_properties import principal_axes, principal_axis_offset_rad
 
-    j = np.asarray(inertia_kg_m2, dtype=float)
     moments, axes = principal_axes(j)
     kr, kp, ky = moment_of_inertia_ratios(moments)
     flags = failing_modes(kr, kp, ky)
@@ -378,7 +466,7 @@ def assess(inertia_kg_m2: ArrayLike, rate_rad_s: float, smap: StabilityMap | Non
     return Assessment(
         principal_moments_kg_m2=moments,
         principal_axes=axes,
-        principal_axis_offset_rad=principal_axis_offset_rad(axes),
+        principal_axis_offset_rad=principal_axis_offset_rad(axes) + 0.0,
         k_roll=kr,
         k_pitch=kp,
         k_yaw=ky,

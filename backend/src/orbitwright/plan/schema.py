@@ -246,12 +246,12 @@ class Step(_Strict):
 class Plan(_Strict):
     """A construction plan: the structure at t = 0 and the steps that build it."""
 
-    schema_version: Literal[1] = SCHEMA_VERSION
+    schema_version: Literal[1] = 1
     name: str = Field(min_length=1, max_length=200)
     description: str = Field("", max_length=20_000,
                              description="What the plan is and the assumptions behind it.")
     orbit: Orbit
-    initial_attitude: InitialAttitude = InitialAttitude()
+    initial_attitude: InitialAttitude = Field(default_factory=InitialAttitude)
     components: list[Component] = Field(min_length=1, max_length=5000,
                                         description="The structure at t = 0.")
     steps: list[Step] = Field(default_factory=list, max_length=10_000)
