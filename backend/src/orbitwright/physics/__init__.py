@@ -9,6 +9,8 @@ Modules are named after the physics they hold:
 - :mod:`~orbitwright.physics.stability` - moment-of-inertia ratios and gravity-gradient stability.
 - :mod:`~orbitwright.physics.construction` - prescribed motion of parts during a build sequence.
 - :mod:`~orbitwright.physics.criteria` - the static criteria of the paper's Table 2.
+- :mod:`~orbitwright.physics.torques` - external torque models (gravity gradient, ...).
+- :mod:`~orbitwright.physics.dynamics` - nonlinear attitude simulation, rigid and kinematic.
 
 SI units and radians everywhere inside this package.
 """

@@ -4,7 +4,9 @@ Rows judged here (the dynamic rows need the simulation engine):
 
 ``moir_stable``
     *Mass distribution*: "MOIR should stay in the stable region" (paper §II.A, Figs. 2-3, 5).
-    Judged on the signed map margin (:func:`orbitwright.physics.stability.stability_margin`).
+    Judged on the signed stability margin
+    (:func:`orbitwright.physics.stability.stability_margin`): the stability condition closest
+    to failing, e.g. min(k_pitch, k_yaw) in the Lagrange region.
 ``initial_offset``
     *Initial condition*: "offset should be within 90 deg" (paper §II.B). The offset is that of
     the principal axes (about which the body librates, §III.C) from LVLH at t = 0.
@@ -32,9 +34,10 @@ from orbitwright.physics.stability import Assessment, Region, pitch_rate_bound_r
 Status = Literal["pass", "warn", "fail"]
 
 BOUNDARY_BAND = 1e-6
-"""Half-width of the band about a stability boundary (in map units of k) inside which the
-MOIR is reported as *on the boundary* (warn) instead of flipping between pass and fail on
-round-off. A uniform equilateral prism sits exactly on the pitch boundary (PHYSICS.md §3)."""
+"""Half-width of the band about a stability boundary (in units of the margin, a dimensionless
+inertia ratio) inside which the MOIR is reported as *on the boundary* (warn) instead of
+flipping between pass and fail on round-off, and counted as not stable in the share of time
+stable. A uniform equilateral prism sits exactly on the pitch boundary (PHYSICS.md §3)."""
 
 
 @dataclass(frozen=True)
@@ -60,11 +63,11 @@ def moir_stable(assessment: Assessment) -> Verdict:
     status: Status
     if low < -BOUNDARY_BAND:
         status = "fail"
-        why = (f"MOIR leaves the stable region (map margin {low:.4g}); paper §II.A, Fig. 2, "
+        why = (f"MOIR leaves the stable region (margin {low:.4g}); paper §II.A, Fig. 2, "
                "Table 2: the MOIR should stay in the stable region.")
     elif low <= BOUNDARY_BAND:
         status = "warn"
-        why = (f"MOIR touches a stability boundary (map margin {low:.3g}, within ±"
+        why = (f"MOIR touches a stability boundary (margin {low:.3g}, within ±"
                f"{BOUNDARY_BAND:g}): neutral, decided by the mass distribution; paper §II.A.")
     elif in_debra:
         status = "warn"
@@ -73,10 +76,10 @@ def moir_stable(assessment: Assessment) -> Verdict:
                "and the paper asks every structure to carry a damper (§III.E).")
     else:
         status = "pass"
-        why = (f"MOIR stays in the Lagrange region, closest {low:.4g} from a boundary; paper "
-               "§II.A, Fig. 2.")
+        why = (f"MOIR stays in the Lagrange region, smallest margin {low:.4g} "
+               "(min of k_pitch, k_yaw); paper §II.A, Fig. 2.")
     return Verdict("moir_stable", "MOIR stays in the stable region", status, low, 0.0,
-                   "map units of k", worst, why)
+                   "inertia ratio", worst, why)
 
 
 def libration_offset_rad(assessment: Assessment, angles_rad: NDArray[np.float64],
@@ -128,13 +131,14 @@ def share_stable(t_s: NDArray[np.float64], step_index: NDArray[np.int64],
                  margin: NDArray[np.float64]) -> tuple[float, dict[int, float]]:
     """Share of the duration spent in a stable region, overall and per step.
 
-    Between consecutive samples of one step the margin is interpolated linearly, so a crossing
-    is placed where the margin changes sign. A step of zero duration counts by its one sample
-    (in the per-step share only).
+    An instant counts as stable when its margin exceeds :data:`BOUNDARY_BAND` (an instant on
+    a boundary is neutral, not stable). Between consecutive samples of one step the margin is
+    interpolated linearly, so a crossing is placed where it passes the band. A step of zero
+    duration counts by its one sample (in the per-step share only).
     """
     t = np.asarray(t_s, dtype=float)
     k = np.asarray(step_index)
-    m = np.asarray(margin, dtype=float)
+    m = np.asarray(margin, dtype=float) - BOUNDARY_BAND
     steps = np.unique(k[k >= 0])
     # intervals between consecutive samples of the same step
     same = (k[1:] == k[:-1]) & (k[1:] >= 0)

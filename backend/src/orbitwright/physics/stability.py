@@ -25,7 +25,6 @@ assessed in one call.
 from __future__ import annotations
 
 import functools
-import itertools
 import math
 from dataclasses import dataclass
 from enum import IntEnum
@@ -275,132 +274,35 @@ def stability_map(points: int = 200) -> StabilityMap:
     )
 
 
-def _distance_to_segments(p: FloatArray, a: FloatArray, b: FloatArray) -> FloatArray:
-    """Distance from points ``p (n, 2)`` to the nearest of segments ``a[j]→b[j] (m, 2)``."""
-    d = b - a  # (m, 2)
-    dd = np.sum(d * d, axis=-1)
-    rel = p[:, None, :] - a[None, :, :]  # (n, m, 2)
-    t = np.clip(np.sum(rel * d[None], axis=-1) / np.where(dd == 0, 1, dd), 0.0, 1.0)
-    diff = rel - t[..., None] * d[None]
-    return np.asarray(np.sqrt(np.min(np.sum(diff * diff, axis=-1), axis=-1)))
+def stability_margin(k_roll: ArrayLike, k_pitch: ArrayLike, k_yaw: ArrayLike) -> FloatArray:
+    r"""Signed margin to the nearest stability boundary: the stability condition closest to
+    failing, each written as a dimensionless ratio that changes sign on its boundary.
 
+    .. math::
+        m_L = \min(k_{pitch},\ k_{yaw}),\qquad
+        m_D = \min\left(k_{pitch},\ -k_{roll},\ 1 + 3k_r + k_rk_y - 4\sqrt{k_rk_y}\right),
+        \qquad m = \max(m_L, m_D)
 
-_GROUP = 8
-"""Fine boundary segments under each coarse chord in the two-level distance search."""
+    The Lagrange region is exactly :math:`k_{pitch} > 0, k_{yaw} > 0` (pitch, and roll-yaw
+    with :math:`k_r > k_y > 0`); the DeBra-Delp region exactly :math:`k_{pitch} > 0,
+    k_{roll} < 0` and the oscillatory inequality (PHYSICS.md §3). So the margin is
+    **positive inside a stable region** - it is the ratio that would have to fall to zero for
+    the structure to leave it: :math:`k_{pitch} = (I_x - I_z)/I_y` is the pitch restoring
+    coefficient of paper eq. (6), :math:`k_{yaw} = (I_y - I_x)/I_z` the yaw one of eq. (7) -
+    **zero on a boundary, negative outside** (the condition furthest from being met in the
+    nearest region).
 
-
-@dataclass(frozen=True, eq=False)
-class _Boundary:
-    """The DeBra-Delp stability boundary (the sliver's polygon without the physical edge
-    k_yaw = -1) as fine segments, grouped under coarse chords for a two-level search."""
-
-    fine_a: FloatArray  # (m, 2)
-    fine_b: FloatArray
-    coarse_a: FloatArray  # (g, 2)
-    coarse_b: FloatArray
-    groups: IntArray  # (g, _GROUP): the fine segments under each chord
-    hausdorff: float  # bound on |distance to the fine - distance to the coarse polyline|
-
-
-@functools.lru_cache(maxsize=8)
-def _debra_boundary(m: StabilityMap) -> _Boundary:
-    poly = m.debra_delp_region  # origin, corner, curve…, bottom, (0, -1), origin
-    lines_a = np.array([poly[0], poly[-2]])  # pitch line origin→corner; k_roll = 0 line
-    lines_b = np.array([poly[1], poly[-1]])
-    curve = poly[1:-2]  # corner … bottom: the oscillatory boundary
-    fa = np.vstack([lines_a, curve[:-1]])
-    fb = np.vstack([lines_b, curve[1:]])
-    n_curve = len(curve) - 1
-    cut = np.unique(np.concatenate([np.arange(0, n_curve, _GROUP), [n_curve]]))
-    ca = np.vstack([lines_a, curve[cut[:-1]]])
-    cb = np.vstack([lines_b, curve[cut[1:]]])
-    groups = [np.full(_GROUP, 0), np.full(_GROUP, 1)]
-    groups += [2 + np.minimum(np.arange(lo, lo + _GROUP), hi - 1)
-               for lo, hi in itertools.pairwise(cut)]
-    # Hausdorff distance between the two polylines, both ways, on densely sampled points
-    u = np.linspace(0.0, 1.0, 33)[:, None]
-    dense_f = (fa[:, None, :] * (1 - u) + fb[:, None, :] * u).reshape(-1, 2)
-    dense_c = (ca[:, None, :] * (1 - u) + cb[:, None, :] * u).reshape(-1, 2)
-    h = max(float(np.max(_distance_to_segments(dense_f, ca, cb))),
-            float(np.max(_distance_to_segments(dense_c, fa, fb))))
-    return _Boundary(fa, fb, ca, cb, np.array(groups), 1.01 * h + 1e-15)
-
-
-def _segment_distance2(px: FloatArray, py: FloatArray, a: FloatArray, b: FloatArray
-                       ) -> FloatArray:
-    """Squared distance from points ``(px, py)`` to segments ``a→b`` (``(..., 2)``, broadcast
-    against the points' shape)."""
-    ax, ay = a[..., 0], a[..., 1]
-    dx, dy = b[..., 0] - ax, b[..., 1] - ay
-    rx, ry = px - ax, py - ay
-    dd = dx * dx + dy * dy
-    t = np.clip((rx * dx + ry * dy) / np.where(dd == 0, 1, dd), 0.0, 1.0)
-    ex, ey = rx - t * dx, ry - t * dy
-    return np.asarray(ex * ex + ey * ey)
-
-
-def _distance_to_boundary(p: FloatArray, bd: _Boundary) -> FloatArray:
-    """Exact distance from points ``(n, 2)`` to the fine boundary.
-
-    The coarse chords are measured first; the fine segments under the two nearest chords are
-    then measured exactly. The true nearest segment lies under a chord within twice the
-    Hausdorff bound of the nearest chord; points with more than two such chords fall back to
-    the full search.
+    A distance on the :math:`(k_{roll}, k_{yaw})` map would not do: the map folds every planar
+    body (a flat frame in the x-z plane has :math:`I_y = I_x + I_z`) onto its corner (1, 1),
+    where the pitch boundary passes, whatever its :math:`k_{pitch}`.
     """
-    px, py = p[:, :1], p[:, 1:]
-    dc = np.sqrt(_segment_distance2(px, py, bd.coarse_a[None], bd.coarse_b[None]))  # (n, g)
-    rows = np.arange(len(p))
-    first = np.argmin(dc, axis=1)
-    dmin = dc[rows, first]
-    dc2 = dc.copy()
-    dc2[rows, first] = np.inf
-    second = np.argmin(dc2, axis=1)
-    within = np.sum(dc <= (dmin + 2.0 * bd.hausdorff)[:, None], axis=1)
-    seg = np.concatenate([bd.groups[first], bd.groups[second]], axis=1)  # (n, 2G)
-    dist = np.sqrt(np.min(_segment_distance2(px, py, bd.fine_a[seg], bd.fine_b[seg]), axis=1))
-    over = within > 2
-    if np.any(over):
-        dist[over] = _distance_to_segments(p[over], bd.fine_a, bd.fine_b)
-    return np.asarray(dist)
-
-
-def stability_margin(k_roll: ArrayLike, k_yaw: ArrayLike, smap: StabilityMap | None = None
-                     ) -> FloatArray:
-    r"""Signed distance on the stability map to the nearest boundary of a stable region.
-
-    The margin is the Euclidean distance in the :math:`(k_{roll}, k_{yaw})` plane from the point
-    to the boundary of the nearest stable region (Lagrange or DeBra-Delp): **positive inside**
-    a stable region (how far the MOIR may move before it leaves it), **negative outside** (how
-    far it must move to become stable). Only stability boundaries count, not the physical edge
-    :math:`|k| = 1`. For the Lagrange region inside, this is
-    :math:`\min(k_y, (k_r - k_y)/\sqrt2)`.
-    """
-    kr = np.atleast_1d(np.asarray(k_roll, dtype=float))
-    ky = np.atleast_1d(np.asarray(k_yaw, dtype=float))
-    shape = np.broadcast(kr, ky).shape
-    kr = np.broadcast_to(kr, shape).ravel()
-    ky = np.broadcast_to(ky, shape).ravel()
-    s2 = math.sqrt(2.0)
-    # Lagrange wedge {k_y > 0, k_r > k_y}
-    inside_l = (ky > 0.0) & (kr > ky)
-    d_in = np.minimum(ky, (kr - ky) / s2)
-    t1 = np.maximum(kr, 0.0)
-    d1 = np.hypot(kr - t1, ky)
-    t2 = np.maximum((kr + ky) / s2, 0.0)
-    d2 = np.hypot(kr - t2 / s2, ky - t2 / s2)
-    s_l = np.where(inside_l, d_in, -np.minimum(d1, d2))
-    # DeBra-Delp sliver, only where it can be nearer than Lagrange: its stability boundaries
-    # are the polygon without the physical edge k_yaw = -1.
-    bd = _debra_boundary(smap or stability_map(120))
-    margin = s_l.copy()
-    cand = np.flatnonzero(s_l <= 0.0)
-    if cand.size:
-        p = np.column_stack([kr[cand], ky[cand]])
-        dist = _distance_to_boundary(p, bd)
-        kq, yq = p[:, 0], p[:, 1]
-        inside_d = region(kq, (kq - yq) / (1.0 - kq * yq), yq) == Region.DEBRA_DELP
-        margin[cand] = np.maximum(s_l[cand], np.where(inside_d, dist, -dist))
-    return np.asarray(margin.reshape(shape))
+    kr = np.asarray(k_roll, dtype=float)
+    kp = np.asarray(k_pitch, dtype=float)
+    ky = np.asarray(k_yaw, dtype=float)
+    m_l = np.minimum(kp, ky)
+    f = roll_yaw_coefficient(kr, ky) - 4.0 * np.sqrt(np.maximum(kr * ky, 0.0))
+    m_d = np.minimum(np.minimum(kp, -kr), f)
+    return np.asarray(np.maximum(m_l, m_d) + 0.0)
 
 
 # -- assessment of inertia histories ---------------------------------------------------------
@@ -434,8 +336,7 @@ class Assessment:
         return np.asarray(self.region != Region.UNSTABLE)
 
 
-def assess(inertia_kg_m2: ArrayLike, rate_rad_s: float, smap: StabilityMap | None = None
-           ) -> Assessment:
+def assess(inertia_kg_m2: ArrayLike, rate_rad_s: float) -> Assessment:
     """Assess the gravity-gradient stability of inertia tensors ``(n, 3, 3)`` about the system
     CG on a circular orbit of rate ``rate_rad_s``.
 
@@ -448,12 +349,12 @@ def assess(inertia_kg_m2: ArrayLike, rate_rad_s: float, smap: StabilityMap | Non
     new_run[1:] = np.any(flat[1:] != flat[:-1], axis=1)
     if not np.all(new_run):
         inverse = np.cumsum(new_run) - 1
-        a = _assess_unique(j[new_run], rate_rad_s, smap)
+        a = _assess_unique(j[new_run], rate_rad_s)
         return Assessment(**{f: getattr(a, f)[inverse] for f in Assessment.__dataclass_fields__})
-    return _assess_unique(j, rate_rad_s, smap)
+    return _assess_unique(j, rate_rad_s)
 
 
-def _assess_unique(j: FloatArray, rate_rad_s: float, smap: StabilityMap | None) -> Assessment:
+def _assess_unique(j: FloatArray, rate_rad_s: float) -> Assessment:
     # imported here to keep this module free of a cycle with mass_properties
     from orbitwright.physics.mass_properties import principal_axes, principal_axis_offset_rad
 
@@ -472,7 +373,7 @@ def _assess_unique(j: FloatArray, rate_rad_s: float, smap: StabilityMap | None) 
         k_yaw=ky,
         failing_modes=flags,
         region=np.asarray(reg, dtype=np.int64),
-        margin=stability_margin(kr, ky, smap) + 0.0,
+        margin=stability_margin(kr, kp, ky),
         pitch_frequency_rad_s=pitch_frequency_rad_s(kp, rate_rad_s),
         roll_yaw_frequencies_rad_s=np.stack([w1, w2], axis=-1),
         rate_limits_rad_s=rate_limits_rad_s(kr, kp, ky, rate_rad_s),

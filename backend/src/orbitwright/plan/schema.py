@@ -15,7 +15,7 @@ from __future__ import annotations
 from typing import Annotated, Literal
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
+from pydantic import BaseModel, ConfigDict, Field, ValidationInfo, field_validator
 
 from orbitwright.physics.mass_properties import inertia_defects
 
@@ -100,11 +100,13 @@ class RodComponent(_ComponentBase):
     start_m: Vec3
     end_m: Vec3
 
-    @model_validator(mode="after")
-    def _length(self) -> RodComponent:
-        if self.start_m == self.end_m:
-            raise ValueError("end_m: a rod needs end_m different from start_m (zero length)")
-        return self
+    @field_validator("end_m")
+    @classmethod
+    def _length(cls, v: Vec3, info: ValidationInfo) -> Vec3:
+        # a field validator, so that the error's location names end_m
+        if info.data.get("start_m") == v:
+            raise ValueError("a rod needs end_m different from start_m (zero length)")
+        return v
 
 
 class BoxComponent(_ComponentBase):

@@ -1,0 +1,34 @@
+"""Analysis of a whole plan: every sampled instant and the static verdicts of Table 2."""
+
+from __future__ import annotations
+
+from fastapi import APIRouter, Response
+
+from orbitwright import analysis
+from orbitwright.api.errors import PlanError, sequence_error
+from orbitwright.api.schemas import AnalyzeRequest, AnalyzeResponse
+from orbitwright.physics.construction import SequenceError
+
+router = APIRouter(prefix="/api/v1", tags=["analysis"])
+
+MAX_SAMPLES = 200_000
+"""Largest number of sampled instants one request may ask for (steps × samples_per_step)."""
+
+
+@router.post("/analyze", response_model=AnalyzeResponse)
+def analyze(req: AnalyzeRequest) -> Response:
+    """Mass properties, MOIR, region and margin at every sampled instant, per-step summary and
+    the static verdicts of the paper's Table 2."""
+    n = (len(req.plan.steps) * req.samples_per_step) + 1
+    if n > MAX_SAMPLES:
+        raise PlanError(("body", "samples_per_step"),
+                        f"{len(req.plan.steps)} steps × {req.samples_per_step} samples = {n} "
+                        f"instants, above the limit of {MAX_SAMPLES}; ask for fewer samples")
+    try:
+        result = analysis.analyze(req.plan, req.samples_per_step)
+    except SequenceError as exc:
+        raise sequence_error(exc, ("body", "plan")) from exc
+    except ValueError as exc:
+        raise PlanError(("body", "plan", "components"), str(exc)) from exc
+    # serialised directly (the columns are numpy arrays); the schema above documents it
+    return Response(analysis.dumps(analysis.to_json(result)), media_type="application/json")

@@ -1,0 +1,134 @@
+"""Attitude simulation: synchronous within a budget, and as jobs in worker processes."""
+
+from __future__ import annotations
+
+from typing import Annotated, Any
+
+import orjson
+from fastapi import APIRouter, Query, Request, Response
+from fastapi.responses import JSONResponse
+from starlette.concurrency import run_in_threadpool
+
+from orbitwright import simulation
+from orbitwright.api.errors import PlanError, sequence_error
+from orbitwright.api.schemas import (
+    SimulateRequest,
+    SimulationDocument,
+    SimulationJob,
+)
+from orbitwright.jobs import Job, JobManager, QueueFull
+from orbitwright.physics.construction import SequenceError
+
+router = APIRouter(prefix="/api/v1", tags=["simulation"])
+
+
+def _prepare(req: SimulateRequest, synchronous: bool) -> simulation.Prepared:
+    o = req.options
+    try:
+        return simulation.prepare(
+            req.plan, model=o.model, torques=tuple(o.torques), t_end_s=o.t_end_s,
+            sample_s=o.sample_s, synchronous=synchronous,
+        )
+    except SequenceError as exc:
+        raise sequence_error(exc, ("body", "plan")) from exc
+    except simulation.LimitError as exc:
+        where: tuple[str | int, ...] = (("body", "plan") if exc.field == "plan"
+                                        else ("body", "options", exc.field))
+        raise PlanError(where, exc.message, "limit_error") from exc
+
+
+def _dumps(doc: dict[str, Any]) -> bytes:
+    return orjson.dumps(doc, option=orjson.OPT_SERIALIZE_NUMPY)
+
+
+def _wants_csv(request: Request, fmt: str | None) -> bool:
+    return fmt == "csv" or (fmt is None and "text/csv" in request.headers.get("accept", ""))
+
+
+@router.post("/simulate", response_model=SimulationDocument,
+             responses={200: {"content": {"text/csv": {}}}})
+async def simulate(
+    req: SimulateRequest, request: Request,
+    format: Annotated[str | None, Query(pattern="^(json|csv)$")] = None,
+) -> Response:
+    """Run a simulation now (within the synchronous budget; longer runs go to the job API)."""
+    prepared = _prepare(req, synchronous=True)
+    try:
+        result = await run_in_threadpool(simulation.run, prepared)
+    except (ValueError, RuntimeError) as exc:
+        raise PlanError(("body", "options"), f"the simulation failed: {exc}") from exc
+    doc = simulation.document(prepared, result)
+    if _wants_csv(request, format):
+        return Response(simulation.to_csv(doc["result"]), media_type="text/csv")
+    return Response(_dumps(doc), media_type="application/json")
+
+
+def _jobs(request: Request) -> JobManager:
+    jobs: JobManager = request.app.state.jobs
+    return jobs
+
+
+def _job_out(job: Job, with_result: bool = True) -> dict[str, Any]:
+    return {
+        "id": job.id,
+        "status": job.status,
+        "progress": job.progress,
+        "error": job.error,
+        "submitted": job.submitted,
+        "started": job.started,
+        "finished": job.finished,
+    }
+
+
+def _not_found(job_id: str) -> JSONResponse:
+    return JSONResponse(status_code=404, content={"detail": f"no simulation job '{job_id}'"})
+
+
+@router.post("/simulations", status_code=202, response_model=SimulationJob)
+def submit(req: SimulateRequest, request: Request) -> Response:
+    """Queue a simulation in a worker process; poll it with GET, cancel it with DELETE."""
+    prepared = _prepare(req, synchronous=False)
+    try:
+        job = _jobs(request).submit(prepared)
+    except QueueFull as exc:
+        return JSONResponse(status_code=429, content={"detail": str(exc)},
+                            headers={"Retry-After": "5"})
+    body = _job_out(job) | {"result": None}
+    return JSONResponse(status_code=202, content=body,
+                        headers={"Location": f"/api/v1/simulations/{job.id}"})
+
+
+@router.get("/simulations/{job_id}", response_model=SimulationJob)
+def status(job_id: str, request: Request) -> Response:
+    """Status, progress (0-1) and, when done, the result of a simulation job."""
+    job = _jobs(request).get(job_id)
+    if job is None:
+        return _not_found(job_id)
+    head = orjson.dumps(_job_out(job))
+    if job.status == "done" and job.result is not None:
+        # splice the stored result document in without parsing it again
+        return Response(head[:-1] + b',"result":' + job.result + b"}",
+                        media_type="application/json")
+    return Response(head[:-1] + b',"result":null}', media_type="application/json")
+
+
+@router.get("/simulations/{job_id}/result.csv", responses={200: {"content": {"text/csv": {}}}})
+def result_csv(job_id: str, request: Request) -> Response:
+    """The columns of a finished job as CSV."""
+    job = _jobs(request).get(job_id)
+    if job is None:
+        return _not_found(job_id)
+    if job.status != "done" or job.result is None:
+        return JSONResponse(status_code=409,
+                            content={"detail": f"simulation '{job_id}' is {job.status}"})
+    doc = orjson.loads(job.result)
+    return Response(simulation.to_csv(doc["result"]), media_type="text/csv")
+
+
+@router.delete("/simulations/{job_id}", response_model=SimulationJob)
+def cancel(job_id: str, request: Request) -> Response:
+    """Cancel a queued or running job (a finished job is left as it is)."""
+    job = _jobs(request).cancel(job_id)
+    if job is None:
+        return _not_found(job_id)
+    return JSONResponse(content=_job_out(job) | {"result": None})

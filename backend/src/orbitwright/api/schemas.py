@@ -1,0 +1,318 @@
+"""Request and response models of API v1 (degrees and km at this boundary)."""
+
+from __future__ import annotations
+
+from typing import Annotated, Any, Literal
+
+from pydantic import BaseModel, ConfigDict, Discriminator, Field, Tag
+
+from orbitwright.plan.schema import Component, Finite, InitialAttitude, Orbit, Plan, Vec3
+
+RegionName = Literal["lagrange", "debra_delp", "unstable"]
+ModeName = Literal["pitch", "roll_yaw_divergent", "roll_yaw_oscillatory"]
+StatusName = Literal["pass", "warn", "fail"]
+
+
+class _In(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+
+class Health(BaseModel):
+    status: Literal["ok"]
+    version: str
+
+
+# -- stability -------------------------------------------------------------------------------
+
+
+Diagonal = tuple[Finite, Finite, Finite]
+Tensor = tuple[Vec3, Vec3, Vec3]
+
+
+def _inertia_form(v: Any) -> str:
+    return "tensor" if isinstance(v, list | tuple) and v and isinstance(v[0], list | tuple) \
+        else "diagonal"
+
+
+InertiaInput = Annotated[
+    Annotated[Tensor, Tag("tensor")] | Annotated[Diagonal, Tag("diagonal")],
+    Discriminator(_inertia_form),
+]
+
+
+class StabilityRequest(_In):
+    """Inertia about the system CG (3×3 tensor, or principal moments [Ix, Iy, Iz])."""
+
+    inertia_kg_m2: InertiaInput = Field(
+        description="3×3 inertia tensor about the system CG in structure axes, or its diagonal "
+        "[Ix, Iy, Iz], kg·m²."
+    )
+    orbit: Orbit
+    initial_attitude: InitialAttitude | None = None
+
+
+class Frequencies(BaseModel):
+    pitch: float | None = Field(description="Ω√(3k_pitch), rad/s; null where pitch is unstable.")
+    roll_yaw: tuple[float, float] | None = Field(
+        description="The two roll-yaw frequencies (higher first), rad/s; null where unstable."
+    )
+
+
+class RateLimits(BaseModel):
+    roll: float
+    pitch: float
+    yaw: float
+
+
+class InitialAttitudeCheck(BaseModel):
+    """Whether an initial attitude and rate are inside the limits of paper §II.B."""
+
+    within_limits: bool
+    offset_within_limit: bool
+    rates_within_limits: bool
+    libration_offset_deg: Vec3 = Field(
+        description="Attitude of the principal axes relative to LVLH at t = 0 [roll, pitch, yaw]."
+    )
+    rate_limits_deg_s: RateLimits = Field(
+        description="Pitch: exact bound Ω√(3k_pitch)|cos θ₀| (PHYSICS.md §4); roll, yaw: paper "
+        "eq. (12) estimates."
+    )
+    rate_ratios: RateLimits = Field(description="|rate| / limit on each axis (< 1 is inside).")
+
+
+class StabilityResponse(BaseModel):
+    k_roll: float
+    k_pitch: float
+    k_yaw: float
+    pitch_stable: bool
+    roll_yaw_stable: bool
+    region: RegionName
+    failing_mode: ModeName | None = Field(description="The first failing mode, null if stable.")
+    failing_modes: list[ModeName]
+    margin: float = Field(
+        description="The stability condition closest to failing, as a dimensionless ratio "
+        "(Lagrange: min(k_pitch, k_yaw)): positive inside a stable region, zero on a "
+        "boundary, negative outside."
+    )
+    on_boundary: bool = Field(description="|margin| within the boundary band (neutral).")
+    natural_frequencies_rad_s: Frequencies
+    rate_limits_deg_s: RateLimits = Field(description="Paper eqs. (11)-(12) at θ₀ = 0.")
+    orbit_rate_rad_s: float
+    orbit_period_s: float
+    principal_moments_kg_m2: Vec3
+    principal_axes: Tensor = Field(
+        description="Row k: the principal axis assigned to structure axis k (x, y, z)."
+    )
+    principal_axis_offset_deg: Vec3
+    notes: list[str]
+    initial_attitude: InitialAttitudeCheck | None = None
+
+
+# -- map -------------------------------------------------------------------------------------
+
+
+class MapCurve(BaseModel):
+    name: str
+    label: str
+    points: list[tuple[float, float]]
+
+
+class MapRegion(BaseModel):
+    name: RegionName
+    label: str
+    stable_with_damping: bool
+    polygon: list[tuple[float, float]]
+
+
+class StabilityMapResponse(BaseModel):
+    x_axis: Literal["k_roll"]
+    y_axis: Literal["k_yaw"]
+    limits: tuple[float, float]
+    boundaries: list[MapCurve]
+    regions: list[MapRegion]
+
+
+# -- mass properties -------------------------------------------------------------------------
+
+
+class MassPropertiesRequest(_In):
+    components: list[Component] = Field(min_length=1, max_length=5000)
+
+
+class MassPropertiesResponse(BaseModel):
+    mass_kg: float
+    cg_m: Vec3
+    inertia_kg_m2: Tensor = Field(description="About the CG, structure axes.")
+    principal_moments_kg_m2: Vec3
+    principal_axes: Tensor = Field(
+        description="Row k: the principal axis assigned to structure axis k (x, y, z)."
+    )
+    principal_axis_offset_deg: Vec3
+
+
+# -- analysis --------------------------------------------------------------------------------
+
+
+class AnalyzeRequest(_In):
+    plan: Plan
+    samples_per_step: Annotated[int, Field(ge=2, le=1000)] = 50
+
+
+class VerdictOut(BaseModel):
+    criterion: str
+    title: str
+    status: StatusName
+    value: float
+    limit: float
+    unit: str
+    step_index: int = Field(description="Step of the worst instant; -1 is the structure at t=0.")
+    t_s: float
+    explanation: str
+
+
+class StepSummary(BaseModel):
+    index: int
+    name: str
+    t_start_s: float
+    t_end_s: float
+    duration_s: float
+    share_stable: float
+    min_margin: float
+    worst_t_s: float
+    region_end: RegionName
+    k_roll_end: float
+    k_pitch_end: float
+    k_yaw_end: float
+    mass_end_kg: float
+
+
+class OrbitOut(BaseModel):
+    altitude_km: float
+    rate_rad_s: float
+    period_s: float
+
+
+class Samples(BaseModel):
+    """Column arrays, one entry per sampled instant (index i of every column is instant i)."""
+
+    t_s: list[float]
+    step_index: list[int]
+    mass_kg: list[float]
+    cg_m: list[Vec3]
+    base_offset_m: list[Vec3]
+    base_velocity_m_s: list[Vec3]
+    inertia_kg_m2: list[Tensor]
+    principal_moments_kg_m2: list[Vec3]
+    principal_axis_offset_deg: list[Vec3]
+    k_roll: list[float]
+    k_pitch: list[float]
+    k_yaw: list[float]
+    region: list[RegionName]
+    failing_modes: list[list[ModeName]]
+    margin: list[float]
+    relative_momentum_kg_m2_s: list[Vec3]
+
+
+class AnalyzeResponse(BaseModel):
+    plan_name: str
+    orbit: OrbitOut
+    t_end_s: float
+    share_stable: float
+    boundary_band: float
+    samples: Samples
+    steps: list[StepSummary]
+    verdicts: list[VerdictOut]
+
+
+# -- presets ---------------------------------------------------------------------------------
+
+
+class PresetOut(BaseModel):
+    name: str
+    title: str
+    summary: str
+    steps: int
+
+
+def dump(model: BaseModel) -> dict[str, Any]:
+    """A model as JSON-ready data."""
+    return model.model_dump(mode="json")
+
+
+# -- simulation ------------------------------------------------------------------------------
+
+
+class SimulationOptions(_In):
+    """How to simulate a plan."""
+
+    model: Literal["rigid", "kinematic"] = Field(
+        "kinematic",
+        description="rigid: the structure frozen as it is at t = 0; kinematic: the plan's "
+        "steps drive I(t) and h(t) (paper eqs. 18-22).",
+    )
+    torques: list[str] = Field(["gravity_gradient"], max_length=10,
+                               description="External torques; [] is torque-free.")
+    t_end_s: Annotated[float, Field(gt=0.0, allow_inf_nan=False)] | None = Field(
+        None, description="End time, s (default: end of the last step plus two orbits)."
+    )
+    sample_s: Annotated[float, Field(gt=0.0, allow_inf_nan=False)] | None = Field(
+        None, description="Output spacing, s (default: one hundredth of an orbit)."
+    )
+
+
+class SimulateRequest(_In):
+    plan: Plan
+    options: SimulationOptions = Field(default_factory=SimulationOptions)
+
+
+class Integrator(BaseModel):
+    method: str
+    rtol: float
+    atol: float
+    rhs_evaluations: int
+
+
+class SimulationColumns(BaseModel):
+    """Equal-length columns; vectors are [x, y, z] per sample, tensors 3×3 per sample."""
+
+    model_config = ConfigDict(extra="allow")
+
+    t_s: list[float]
+    t_orbits: list[float]
+    step_index: list[int]
+    roll_deg: list[float]
+    pitch_deg: list[float]
+    yaw_deg: list[float]
+    rate_x_deg_s: list[float]
+    rate_y_deg_s: list[float]
+    rate_z_deg_s: list[float]
+    inertia_kg_m2: list[Tensor]
+    principal_axis_offset_deg: list[Vec3]
+    relative_momentum_kg_m2_s: list[Vec3]
+    total_momentum_body_kg_m2_s: list[Vec3]
+    total_momentum_magnitude_kg_m2_s: list[float]
+    jacobi_kg_m2_s2: list[float | None] = Field(
+        description="Jacobi integral where defined (rigid, conservative torques), else null."
+    )
+    base_offset_m: list[Vec3]
+
+
+class SimulationDocument(BaseModel):
+    model: str
+    torques: list[str]
+    t_end_s: float
+    sample_s: float
+    orbit_period_s: float
+    integrator: Integrator
+    result: SimulationColumns
+
+
+class SimulationJob(BaseModel):
+    id: str
+    status: Literal["queued", "running", "done", "failed", "cancelled"]
+    progress: float
+    error: str | None
+    submitted: float
+    started: float | None
+    finished: float | None
+    result: SimulationDocument | None

@@ -1,0 +1,220 @@
+"""Simulation of a plan: options, limits and the column output of the API (degrees at the
+boundary), shared by the synchronous endpoint, the job workers and scripts.
+
+The physics is in :mod:`orbitwright.physics.dynamics`; this module turns a plan and a few
+options into a call of :func:`~orbitwright.physics.dynamics.simulate` and its result into
+equal-length column arrays (JSON or CSV).
+"""
+
+from __future__ import annotations
+
+import io
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any, Literal
+
+import numpy as np
+
+from orbitwright.physics import dynamics
+from orbitwright.physics.construction import ConstructionSequence
+from orbitwright.physics.torques import GravityGradient, TorqueModel
+from orbitwright.plan import convert
+from orbitwright.plan.schema import Plan
+
+TORQUE_MODELS: dict[str, Callable[[], TorqueModel]] = {
+    "gravity_gradient": GravityGradient,
+}
+"""Torque models a request may name (solar pressure, magnetic and drag come with the
+disturbance issue)."""
+
+ModelName = Literal["rigid", "kinematic"]
+
+
+@dataclass(frozen=True)
+class Limits:
+    """Bounds on one simulation; each refusal names the limit it hit."""
+
+    max_orbits: float = 500.0
+    max_samples: int = 200_000
+    max_components: int = 2000
+    sync_max_orbits: float = 25.0
+    sync_max_components: int = 50
+    sync_max_samples: int = 50_000
+
+
+class LimitError(ValueError):
+    """A request past a limit; ``field`` is the option that crossed it."""
+
+    def __init__(self, field: str, message: str, use_jobs: bool = False) -> None:
+        super().__init__(message)
+        self.field = field
+        self.message = message
+        self.use_jobs = use_jobs
+
+
+@dataclass(frozen=True)
+class Prepared:
+    """A validated simulation request, ready to run anywhere (also in a worker process)."""
+
+    plan: Plan
+    model: ModelName
+    torques: tuple[str, ...]
+    t_end_s: float
+    sample_s: float
+    orbit_rate_rad_s: float
+    period_s: float
+    components: int
+
+
+def prepare(plan: Plan, *, model: ModelName = "kinematic", torques: tuple[str, ...] = (
+        "gravity_gradient",), t_end_s: float | None = None, sample_s: float | None = None,
+            limits: Limits = Limits(), synchronous: bool = False,
+            sequence: ConstructionSequence | None = None) -> Prepared:
+    """Check a request against the limits and fill in the defaults.
+
+    Defaults: ``t_end_s`` = end of the last step plus two orbits; ``sample_s`` = one
+    hundredth of an orbit, coarsened so that the run stays within ``max_samples``.
+
+    Raises
+    ------
+    LimitError
+        For an unknown torque or a request past a limit (``use_jobs`` when only the
+        synchronous budget was exceeded).
+    orbitwright.physics.construction.SequenceError
+        When the plan's actions cannot be carried out.
+    """
+    for name in torques:
+        if name not in TORQUE_MODELS:
+            raise LimitError("torques", f"unknown torque '{name}'; available: "
+                             + ", ".join(sorted(TORQUE_MODELS)))
+    if len(set(torques)) != len(torques):
+        raise LimitError("torques", "each torque may be named once")
+    seq = sequence or convert.sequence(plan)
+    orbit = convert.orbit(plan.orbit)
+    period = orbit.period_s
+    t_end = float(t_end_s) if t_end_s is not None else seq.t_end_s + 2.0 * period
+    if t_end > limits.max_orbits * period:
+        raise LimitError("t_end_s", f"t_end_s = {t_end:.6g} s is {t_end / period:.1f} orbits, "
+                         f"above the limit of {limits.max_orbits:g} orbits")
+    if sample_s is None:
+        sample = max(period / 100.0, t_end / (limits.max_samples - 1))
+    else:
+        sample = float(sample_s)
+    samples = math.floor(t_end / sample) + 2
+    if samples > limits.max_samples:
+        raise LimitError("sample_s", f"{samples} samples (t_end_s / sample_s) are above the "
+                         f"limit of {limits.max_samples}; use a larger sample_s")
+    n_comp = max([len(plan.components)] + [len(b) for b in _present_counts(seq)])
+    if n_comp > limits.max_components:
+        raise LimitError("plan", f"{n_comp} components are above the limit of "
+                         f"{limits.max_components}")
+    if synchronous:
+        if t_end > limits.sync_max_orbits * period:
+            raise LimitError("t_end_s", f"{t_end / period:.1f} orbits are past the synchronous "
+                             f"budget of {limits.sync_max_orbits:g} orbits; submit it to "
+                             "POST /api/v1/simulations (the job API)", use_jobs=True)
+        if n_comp > limits.sync_max_components:
+            raise LimitError("plan", f"{n_comp} components are past the synchronous budget of "
+                             f"{limits.sync_max_components}; submit it to POST "
+                             "/api/v1/simulations (the job API)", use_jobs=True)
+        if samples > limits.sync_max_samples:
+            raise LimitError("sample_s", f"{samples} samples are past the synchronous budget "
+                             f"of {limits.sync_max_samples}; submit it to POST "
+                             "/api/v1/simulations (the job API)", use_jobs=True)
+    return Prepared(plan, model, tuple(torques), t_end, sample, orbit.rate_rad_s, period,
+                    n_comp)
+
+
+def _present_counts(seq: ConstructionSequence) -> list[dict[str, Any]]:
+    return [seq.bodies_at(k, 0.0) for k in range(len(seq.steps))]
+
+
+def run(p: Prepared, progress: Callable[[float], None] | None = None,
+        should_stop: Callable[[], bool] | None = None,
+        max_segment_s: float | None = None) -> dynamics.SimulationResult:
+    """Run a prepared simulation (raises :class:`dynamics.SimulationCancelled` on stop)."""
+    seq = convert.sequence(p.plan)
+    att = p.plan.initial_attitude
+    return dynamics.simulate(
+        seq,
+        orbit_rate_rad_s=p.orbit_rate_rad_s,
+        t_end_s=p.t_end_s,
+        sample_s=p.sample_s,
+        initial_angles_rad=np.radians(att.angles_deg),
+        initial_rates_rad_s=np.radians(att.rates_deg_s),
+        torques=[TORQUE_MODELS[n]() for n in p.torques],
+        model=p.model,
+        progress=progress,
+        should_stop=should_stop,
+        max_segment_s=max_segment_s,
+    )
+
+
+def columns(r: dynamics.SimulationResult) -> dict[str, Any]:
+    """Equal-length column arrays in API units (deg, deg/s; SI otherwise)."""
+    deg = np.degrees
+    out: dict[str, Any] = {
+        "t_s": r.t_s,
+        "t_orbits": r.t_s * r.orbit_rate_rad_s / (2.0 * math.pi),
+        "step_index": r.step_index,
+        "roll_deg": deg(r.angles_rad[:, 0]),
+        "pitch_deg": deg(r.angles_rad[:, 1]),
+        "yaw_deg": deg(r.angles_rad[:, 2]),
+        "rate_x_deg_s": deg(r.rates_rel_rad_s[:, 0]),
+        "rate_y_deg_s": deg(r.rates_rel_rad_s[:, 1]),
+        "rate_z_deg_s": deg(r.rates_rel_rad_s[:, 2]),
+        "axis_deviation_deg": deg(r.axis_deviation_rad),
+        "inertia_kg_m2": r.inertia_kg_m2,
+        "principal_axis_offset_deg": deg(r.principal_axis_offset_rad),
+        "relative_momentum_kg_m2_s": r.relative_momentum_kg_m2_s,
+        "total_momentum_body_kg_m2_s": r.total_momentum_body_kg_m2_s,
+        "total_momentum_inertial_kg_m2_s": r.total_momentum_inertial_kg_m2_s,
+        "total_momentum_magnitude_kg_m2_s": r.total_momentum_magnitude_kg_m2_s,
+        "jacobi_kg_m2_s2": r.jacobi_kg_m2_s2,
+        "base_offset_m": r.base_offset_m,
+    }
+    for name, v in r.torques_n_m.items():
+        out[f"torque_{name}_n_m"] = v
+    return out
+
+
+def document(p: Prepared, r: dynamics.SimulationResult) -> dict[str, Any]:
+    """The API's simulation result: options as run, integrator settings and the columns."""
+    return {
+        "model": p.model,
+        "torques": list(p.torques),
+        "t_end_s": p.t_end_s,
+        "sample_s": p.sample_s,
+        "orbit_period_s": p.period_s,
+        "integrator": {"method": r.method, "rtol": r.rtol, "atol": r.atol,
+                       "rhs_evaluations": r.rhs_evaluations},
+        "result": columns(r),
+    }
+
+
+_AXES = ("x", "y", "z")
+
+
+def to_csv(cols: dict[str, Any]) -> str:
+    """CSV of the columns: vectors become ``name_x, name_y, name_z``, tensors ``name_xx …``."""
+    names: list[str] = []
+    data: list[np.ndarray] = []
+    for k, v in cols.items():
+        a = np.asarray(v)
+        if a.ndim == 1:
+            names.append(k)
+            data.append(a.astype(float))
+        elif a.ndim == 2:
+            for j in range(a.shape[1]):
+                names.append(f"{k}_{_AXES[j]}")
+                data.append(a[:, j].astype(float))
+        else:
+            for i in range(3):
+                for j in range(3):
+                    names.append(f"{k}_{_AXES[i]}{_AXES[j]}")
+                    data.append(a[:, i, j].astype(float))
+    buf = io.StringIO()
+    buf.write(",".join(names) + "\n")
+    np.savetxt(buf, np.column_stack(data), delimiter=",", fmt="%.10g")
+    return buf.getvalue()

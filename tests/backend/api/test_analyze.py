@@ -1,0 +1,173 @@
+"""POST /api/v1/analyze and /api/v1/mass-properties: results and 422s that name the field."""
+
+from __future__ import annotations
+
+import json
+from typing import Any
+
+from fastapi.testclient import TestClient
+
+from tests.utils.plans import demo
+
+
+def _analyze(client: TestClient, plan: dict[str, Any], n: int = 11) -> Any:
+    # the standard json module writes NaN and Infinity, as some clients do
+    body = json.dumps({"plan": plan, "samples_per_step": n})
+    return client.post("/api/v1/analyze", content=body,
+                       headers={"content-type": "application/json"})
+
+
+def test_demo_plan_columns_have_one_entry_per_instant(client: TestClient) -> None:
+    r = _analyze(client, demo())
+    assert r.status_code == 200, r.text
+    b = r.json()
+    s = b["samples"]
+    n = len(s["t_s"])
+    assert n == 1 + 11 + 11  # t = 0, then both steps
+    for k, col in s.items():
+        assert len(col) == n, k
+    assert s["step_index"][0] == -1 and s["t_s"][0] == 0.0
+    # the mast extends 5 → 60 m at 0.1 m/s: 550 s; the wait lasts 600 s
+    assert abs(b["steps"][0]["duration_s"] - 550.0) < 1e-9
+    assert abs(b["t_end_s"] - 1150.0) < 1e-9
+    assert [v["criterion"] for v in b["verdicts"]] == ["moir_stable", "initial_offset",
+                                                        "initial_rate"]
+    assert {v["status"] for v in b["verdicts"]} <= {"pass", "warn", "fail"}
+
+
+def test_mass_grows_by_added_module_and_cg_shifts(client: TestClient) -> None:
+    plan = demo()
+    plan["steps"].append({"name": "flight 2", "actions": [
+        {"kind": "add", "component": {"id": "m2", "shape": "point", "mass_kg": 400.0,
+                                      "position_m": [0, 0, -20]}}]})
+    b = _analyze(client, plan).json()
+    assert b["samples"]["mass_kg"][-1] == 10600.0 + 400.0
+    assert b["steps"][2]["duration_s"] == 0.0
+
+
+def test_relative_momentum_of_a_slewing_arm(client: TestClient) -> None:
+    # a point mass m on an arm r about the base CG turning at ω about y: h_y = μ r² ω with the
+    # reduced mass μ = m M /(m + M) (the arm's CG and the base share the system CG)
+    plan = {
+        "name": "arm", "orbit": {"altitude_km": 1000},
+        "components": [
+            {"id": "base", "shape": "point", "mass_kg": 900.0, "position_m": [0, 0, 0]},
+            {"id": "ring", "shape": "box", "mass_kg": 1.0, "position_m": [0, 0, 0],
+             "size_m": [1, 1, 1]},
+            {"id": "arm", "shape": "point", "mass_kg": 100.0, "position_m": [10, 0, 0]},
+        ],
+        "steps": [{"name": "slew", "actions": [
+            {"kind": "rotate", "component_id": "arm", "axis": "y", "pivot_m": [0, 0, 0],
+             "angle_deg": 90, "rate_deg_s": 0.1}]}],
+    }
+    b = _analyze(client, plan, 5).json()
+    import math
+
+    mu = 100.0 * 901.0 / 1001.0
+    w = math.radians(0.1)
+    hy = b["samples"]["relative_momentum_kg_m2_s"][2][1]
+    assert abs(hy - mu * 100.0 * w) < 1e-9 * mu * 100.0 * w
+
+
+def _detail(r: Any) -> dict[str, Any]:
+    assert r.status_code == 422, r.text
+    d: dict[str, Any] = r.json()["detail"][0]
+    return d
+
+
+def test_unknown_component_id_is_named(client: TestClient) -> None:
+    plan = demo()
+    plan["steps"][0]["actions"][0]["component_id"] = "nope"
+    d = _detail(_analyze(client, plan))
+    assert d["loc"] == ["body", "plan", "steps", 0, "actions", 0, "component_id"]
+    assert "nope" in d["msg"]
+
+
+def test_negative_and_zero_mass_are_named(client: TestClient) -> None:
+    for mass in (-1.0, 0.0):
+        plan = demo()
+        plan["components"][1]["mass_kg"] = mass
+        d = _detail(_analyze(client, plan))
+        assert d["loc"][:4] == ["body", "plan", "components", 1]
+        assert d["loc"][-1] == "mass_kg"
+        assert "greater than 0" in d["msg"]
+
+
+def test_nan_and_inf_are_refused(client: TestClient) -> None:
+    for bad in (float("nan"), float("inf")):
+        plan = demo()
+        plan["components"][2]["position_m"][2] = bad
+        d = _detail(_analyze(client, plan))
+        assert d["loc"][-2:] == ["position_m", 2]
+        assert "finite" in d["msg"]
+
+
+def test_zero_speed_is_named(client: TestClient) -> None:
+    plan = demo()
+    plan["steps"][0]["actions"][1]["speed_m_s"] = 0.0
+    d = _detail(_analyze(client, plan))
+    assert d["loc"][-1] == "speed_m_s"
+    assert d["loc"][:6] == ["body", "plan", "steps", 0, "actions", 1]
+
+
+def test_impossible_inertia_is_named(client: TestClient) -> None:
+    plan = demo()
+    plan["components"].append({"id": "odd", "shape": "inertia", "mass_kg": 1.0,
+                               "position_m": [0, 0, 0],
+                               "inertia_kg_m2": [[1, 0, 0], [0, 1, 0], [0, 0, 5]]})
+    d = _detail(_analyze(client, plan))
+    assert d["loc"][:4] == ["body", "plan", "components", 3]
+    assert d["loc"][-1] == "inertia_kg_m2"
+    assert "triangle inequality" in d["msg"]
+    plan["components"][3]["inertia_kg_m2"] = [[1, 0, 0], [0, -1, 0], [0, 0, 1]]
+    assert "positive semi-definite" in _detail(_analyze(client, plan))["msg"]
+
+
+def test_path_that_does_not_start_at_the_component_is_named(client: TestClient) -> None:
+    plan = demo()
+    plan["steps"][0]["actions"][1]["path_m"][0] = [1, 0, 10]
+    d = _detail(_analyze(client, plan))
+    assert d["loc"] == ["body", "plan", "steps", 0, "actions", 1, "path_m", 0]
+    assert "must start where 'tip' is" in d["msg"]
+
+
+def test_unknown_action_kind_and_extra_field_are_refused(client: TestClient) -> None:
+    plan = demo()
+    plan["steps"][0]["actions"][0]["kind"] = "teleport"
+    d = _detail(_analyze(client, plan))
+    assert d["loc"][:6] == ["body", "plan", "steps", 0, "actions", 0]
+    plan = demo()
+    plan["components"][0]["colour"] = "red"
+    d = _detail(_analyze(client, plan))
+    assert d["loc"][-1] == "colour"
+
+
+def test_degenerate_structure_is_refused_with_a_reason(client: TestClient) -> None:
+    plan = {"name": "dot", "orbit": {"altitude_km": 1000},
+            "components": [{"id": "p", "shape": "point", "mass_kg": 1.0,
+                            "position_m": [0, 0, 0]}]}
+    d = _detail(_analyze(client, plan))
+    assert "point or a line" in d["msg"]
+
+
+def test_too_many_samples_names_the_limit(client: TestClient) -> None:
+    plan = demo()
+    plan["steps"] = plan["steps"] * 201
+    d = _detail(client.post("/api/v1/analyze", json={"plan": plan, "samples_per_step": 1000}))
+    assert d["loc"] == ["body", "samples_per_step"]
+    assert "limit" in d["msg"]
+
+
+def test_mass_properties_of_two_point_masses(client: TestClient) -> None:
+    comps = [{"id": "a", "shape": "point", "mass_kg": 1.0, "position_m": [-1, 0, 0]},
+             {"id": "b", "shape": "point", "mass_kg": 3.0, "position_m": [1, 0, 0]}]
+    b = client.post("/api/v1/mass-properties", json={"components": comps}).json()
+    assert b["mass_kg"] == 4.0
+    assert abs(b["cg_m"][0] - 0.5) < 1e-15
+    # about the CG: Σ m d² = 1·1.5² + 3·0.5² = 3 in Iy and Iz, 0 in Ix
+    assert abs(b["inertia_kg_m2"][1][1] - 3.0) < 1e-12
+    assert abs(b["inertia_kg_m2"][2][2] - 3.0) < 1e-12
+    assert abs(b["inertia_kg_m2"][0][0]) < 1e-12
+    comps[1]["id"] = "a"
+    d = _detail(client.post("/api/v1/mass-properties", json={"components": comps}))
+    assert d["loc"] == ["body", "components", 1, "id"]

@@ -1,0 +1,164 @@
+"""POST /api/v1/simulate and the job API /api/v1/simulations."""
+
+from __future__ import annotations
+
+import csv
+import io
+import time
+from typing import Any
+
+import httpx
+import numpy as np
+from fastapi.testclient import TestClient
+
+from tests.utils.plans import demo
+
+RIGID: dict[str, Any] = {
+    "name": "rigid Lagrange body", "orbit": {"altitude_km": 1000.0},
+    "initial_attitude": {"angles_deg": [2.0, 5.0, -3.0], "rates_deg_s": [0.001, 0.002, 0.0]},
+    "components": [{"id": "body", "shape": "inertia", "mass_kg": 1000.0,
+                    "position_m": [0, 0, 0],
+                    "inertia_kg_m2": [[1.0e8, 0, 0], [0, 1.2e8, 0], [0, 0, 0.5e8]]}],
+}
+PERIOD_S = 6307.119406698447
+
+
+def _wait(client: TestClient, job_id: str, timeout_s: float = 120) -> dict[str, Any]:
+    deadline = time.monotonic() + timeout_s
+    while time.monotonic() < deadline:
+        body: dict[str, Any] = client.get(f"/api/v1/simulations/{job_id}").json()
+        if body["status"] in ("done", "failed", "cancelled"):
+            return body
+        time.sleep(0.1)
+    raise AssertionError(f"job {job_id} did not finish")
+
+
+def test_synchronous_result_has_equal_length_named_columns(client: TestClient) -> None:
+    r = client.post("/api/v1/simulate",
+                    json={"plan": demo(), "options": {"t_end_s": 3000.0, "sample_s": 100.0}})
+    assert r.status_code == 200, r.text
+    doc = r.json()
+    cols = doc["result"]
+    n = len(cols["t_s"])
+    assert n == 31 and cols["t_s"][-1] == 3000.0
+    for name in ("roll_deg", "pitch_deg", "yaw_deg", "rate_x_deg_s", "rate_y_deg_s",
+                 "rate_z_deg_s", "inertia_kg_m2", "principal_axis_offset_deg",
+                 "relative_momentum_kg_m2_s", "torque_gravity_gradient_n_m",
+                 "total_momentum_body_kg_m2_s", "jacobi_kg_m2_s2", "base_offset_m"):
+        assert len(cols[name]) == n, name
+    assert doc["model"] == "kinematic" and doc["integrator"]["method"] == "DOP853"
+
+
+def test_default_end_is_the_plan_end_plus_two_orbits(client: TestClient) -> None:
+    doc = client.post("/api/v1/simulate", json={"plan": demo()}).json()
+    assert abs(doc["t_end_s"] - (1150.0 + 2 * PERIOD_S)) < 1e-6
+
+
+def test_torque_free_rigid_body_conserves_angular_momentum(client: TestClient) -> None:
+    r = client.post("/api/v1/simulate", json={
+        "plan": RIGID, "options": {"model": "rigid", "torques": [], "t_end_s": 3 * PERIOD_S,
+                                   "sample_s": 200.0}})
+    cols = r.json()["result"]
+    h = np.array(cols["total_momentum_magnitude_kg_m2_s"])
+    assert np.max(np.abs(h / h[0] - 1.0)) < 1e-8
+    assert "torque_gravity_gradient_n_m" not in cols
+
+
+def test_gravity_gradient_rigid_body_conserves_the_jacobi_integral(client: TestClient) -> None:
+    r = client.post("/api/v1/simulate", json={
+        "plan": RIGID, "options": {"model": "rigid", "t_end_s": 5 * PERIOD_S,
+                                   "sample_s": 300.0}})
+    j = np.array(r.json()["result"]["jacobi_kg_m2_s2"], dtype=float)
+    assert np.all(np.isfinite(j))
+    assert np.max(np.abs(j / j[0] - 1.0)) < 1e-8
+
+
+def test_csv_has_a_header_and_one_row_per_sample(client: TestClient) -> None:
+    r = client.post("/api/v1/simulate?format=csv",
+                    json={"plan": demo(), "options": {"t_end_s": 1000.0, "sample_s": 100.0}})
+    assert r.status_code == 200 and r.headers["content-type"].startswith("text/csv")
+    rows = list(csv.reader(io.StringIO(r.text)))
+    assert rows[0][:4] == ["t_s", "t_orbits", "step_index", "roll_deg"]
+    assert "inertia_kg_m2_xz" in rows[0]
+    assert len(rows) == 1 + 11
+
+
+def test_past_the_synchronous_budget_points_to_the_job_api(client: TestClient) -> None:
+    r = client.post("/api/v1/simulate",
+                    json={"plan": demo(), "options": {"t_end_s": 30 * PERIOD_S}})
+    assert r.status_code == 422
+    d = r.json()["detail"][0]
+    assert d["loc"] == ["body", "options", "t_end_s"]
+    assert "/api/v1/simulations" in d["msg"]
+
+
+def test_bad_options_are_named(client: TestClient) -> None:
+    cases = [({"torques": ["solar_pressure"]}, "torques"), ({"model": "dynamic"}, "model"),
+             ({"sample_s": 0.0}, "sample_s"), ({"t_end_s": 1e9}, "t_end_s"),
+             ({"t_end_s": 1000.0, "sample_s": 1e-3}, "sample_s")]
+    for options, field in cases:
+        r = client.post("/api/v1/simulate", json={"plan": demo(), "options": options})
+        assert r.status_code == 422, options
+        assert r.json()["detail"][0]["loc"][:3] == ["body", "options", field], r.json()
+
+
+def test_job_runs_to_done_with_progress_and_csv(client: TestClient) -> None:
+    r = client.post("/api/v1/simulations",
+                    json={"plan": demo(), "options": {"t_end_s": 4 * PERIOD_S}})
+    assert r.status_code == 202
+    assert r.headers["location"] == f"/api/v1/simulations/{r.json()['id']}"
+    body = _wait(client, r.json()["id"])
+    assert body["status"] == "done" and body["progress"] == 1.0
+    assert len(body["result"]["result"]["pitch_deg"]) > 100
+    csv_r = client.get(f"/api/v1/simulations/{body['id']}/result.csv")
+    assert csv_r.status_code == 200 and csv_r.text.startswith("t_s,")
+
+
+def test_job_can_be_cancelled(client: TestClient) -> None:
+    r = client.post("/api/v1/simulations",
+                    json={"plan": demo(), "options": {"t_end_s": 400 * PERIOD_S,
+                                                      "sample_s": 600.0}})
+    job = r.json()["id"]
+    assert client.delete(f"/api/v1/simulations/{job}").status_code == 200
+    assert _wait(client, job)["status"] == "cancelled"
+    assert client.get("/api/v1/simulations/not-a-job").status_code == 404
+    assert client.delete("/api/v1/simulations/not-a-job").status_code == 404
+
+
+def test_full_queue_answers_429(client: TestClient) -> None:
+    long = {"plan": demo(), "options": {"t_end_s": 400 * PERIOD_S, "sample_s": 600.0}}
+    ids = []
+    try:
+        for _ in range(40):
+            r = client.post("/api/v1/simulations", json=long)
+            if r.status_code == 429:
+                assert "limit" in r.json()["detail"]
+                break
+            assert r.status_code == 202
+            ids.append(r.json()["id"])
+        else:
+            raise AssertionError("the queue never filled")
+    finally:
+        for i in ids:
+            client.delete(f"/api/v1/simulations/{i}")
+    for i in ids:
+        assert _wait(client, i)["status"] == "cancelled"
+
+
+def test_stability_checks_answer_while_two_long_simulations_run(live_server: str) -> None:
+    long = {"plan": demo(), "options": {"t_end_s": 400 * PERIOD_S, "sample_s": 600.0}}
+    with httpx.Client(base_url=live_server, timeout=30) as c:
+        ids = [c.post("/api/v1/simulations", json=long).json()["id"] for _ in range(2)]
+        deadline = time.monotonic() + 60
+        while any(c.get(f"/api/v1/simulations/{i}").json()["status"] != "running"
+                  for i in ids):
+            assert time.monotonic() < deadline, "the simulations did not start"
+            time.sleep(0.1)
+        for _ in range(50):
+            r = c.post("/api/v1/stability", json={"inertia_kg_m2": [1.0e8, 1.2e8, 0.5e8],
+                                                  "orbit": {"altitude_km": 1000}})
+            assert r.status_code == 200
+        states = [c.get(f"/api/v1/simulations/{i}").json()["status"] for i in ids]
+        assert states == ["running", "running"]
+        for i in ids:
+            c.delete(f"/api/v1/simulations/{i}")

@@ -1,0 +1,32 @@
+"""Small plan documents for the API and CLI tests."""
+
+from __future__ import annotations
+
+import copy
+from typing import Any
+
+DEMO: dict[str, Any] = {
+    "schema_version": 1,
+    "name": "mast deployment",
+    "orbit": {"altitude_km": 1000.0},
+    "components": [
+        {"id": "base", "shape": "box", "mass_kg": 10000.0, "position_m": [0, 0, 0],
+         "size_m": [20.0, 30.0, 10.0]},
+        {"id": "mast", "shape": "rod", "mass_kg": 500.0, "start_m": [0, 0, 5],
+         "end_m": [0, 0, 10]},
+        {"id": "tip", "shape": "point", "mass_kg": 100.0, "position_m": [0, 0, 10]},
+    ],
+    "steps": [
+        {"name": "deploy mast", "actions": [
+            {"kind": "extend", "component_id": "mast", "to_length_m": 60.0, "speed_m_s": 0.1},
+            {"kind": "move", "component_id": "tip", "path_m": [[0, 0, 10], [0, 0, 65]],
+             "speed_m_s": 0.1},
+        ]},
+        {"name": "settle", "actions": [{"kind": "wait", "duration_s": 600.0}]},
+    ],
+}
+
+
+def demo() -> dict[str, Any]:
+    """A fresh copy of the demo plan (a mast with a tip mass deployed toward the Earth)."""
+    return copy.deepcopy(DEMO)
