@@ -34,6 +34,7 @@ from orbitwright.physics.dynamics import (
     simulate,
 )
 from orbitwright.physics.orbit import CircularOrbit
+from orbitwright.plan import convert, presets
 
 ORBIT = CircularOrbit(1000e3)
 OM = ORBIT.rate_rad_s
@@ -140,6 +141,22 @@ def main() -> None:
     print(f"    time {1e3 * t_kin:8.1f} ms   ratio {t_kin / t_base:5.2f}x baseline   "
           f"target <= 2000 ms   rhs evaluations {k.rhs_evaluations}")
     print(f"    (preparing the sequence itself: {1e3 * t_build:.1f} ms, not included)")
+
+    plan = presets.load_preset("sps2000-c1-c2-c3")
+    sps = convert.sequence(plan)
+    sps_end = sps.t_end_s + 2 * PERIOD
+
+    def sps2000() -> SimulationResult:
+        return simulate(sps, orbit_rate_rad_s=OM, t_end_s=sps_end, sample_s=SAMPLE_S)
+
+    t_sps = best_of(sps2000, 3)
+    s2 = sps2000()
+    print(f"SPS2000 base body (C1-C2-C3) + ten flights + 2 orbits, kinematic: {len(sps.steps)} "
+          f"steps, {sps_end / PERIOD:.2f} orbits, {len(s2.t_s)} samples, "
+          f"{len(s2.segments_s)} segments:")
+    excursion = np.degrees(np.max(s2.axis_deviation_rad))
+    print(f"    time {1e3 * t_sps:8.1f} ms   ratio {t_sps / t_base:5.2f}x baseline   "
+          f"target <= 2000 ms   largest attitude excursion {excursion:.1f} deg")
 
 
 if __name__ == "__main__":

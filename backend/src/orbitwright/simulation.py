@@ -16,7 +16,7 @@ from typing import Any, Literal
 
 import numpy as np
 
-from orbitwright.physics import dynamics
+from orbitwright.physics import criteria, dynamics
 from orbitwright.physics.construction import ConstructionSequence
 from orbitwright.physics.torques import GravityGradient, TorqueModel
 from orbitwright.plan import convert
@@ -189,8 +189,15 @@ def document(p: Prepared, r: dynamics.SimulationResult) -> dict[str, Any]:
         "orbit_period_s": p.period_s,
         "integrator": {"method": r.method, "rtol": r.rtol, "atol": r.atol,
                        "rhs_evaluations": r.rhs_evaluations},
+        "verdicts": [_verdict(criteria.attitude_excursion(r.axis_deviation_rad), r)],
         "result": columns(r),
     }
+
+
+def _verdict(v: criteria.Verdict, r: dynamics.SimulationResult) -> dict[str, Any]:
+    return {"criterion": v.criterion, "title": v.title, "status": v.status, "value": v.value,
+            "limit": v.limit, "unit": v.unit, "step_index": int(r.step_index[v.sample_index]),
+            "t_s": float(r.t_s[v.sample_index]), "explanation": v.explanation}
 
 
 _AXES = ("x", "y", "z")

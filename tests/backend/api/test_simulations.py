@@ -162,3 +162,15 @@ def test_stability_checks_answer_while_two_long_simulations_run(live_server: str
         assert states == ["running", "running"]
         for i in ids:
             c.delete(f"/api/v1/simulations/{i}")
+
+
+def test_simulation_carries_the_attitude_excursion_verdict(client: TestClient) -> None:
+    plan = dict(RIGID, initial_attitude={"angles_deg": [0.0, 20.0, 0.0],
+                                         "rates_deg_s": [0.0, 0.0, 0.0]})
+    doc = client.post("/api/v1/simulate", json={
+        "plan": plan, "options": {"model": "rigid", "t_end_s": PERIOD_S, "sample_s": 60.0}}
+    ).json()
+    v = doc["verdicts"][0]
+    assert v["criterion"] == "attitude_excursion" and v["status"] == "pass"
+    # a pitch libration from 20° at rest: the excursion is the 20° amplitude (energy conserved)
+    assert abs(v["value"] - 20.0) < 0.05

@@ -207,3 +207,14 @@ def test_an_instant_on_a_boundary_does_not_count_as_stable() -> None:
     overall, per_step = share_stable(t, step, margin)
     assert overall == 0.0
     assert per_step == {0: 0.0, 1: 0.0}
+
+
+def test_attitude_excursion_passes_warns_and_fails_at_the_stated_angles() -> None:
+    from orbitwright.physics.criteria import EXCURSION_WARN_DEG, attitude_excursion
+
+    calm = attitude_excursion(np.radians([0.0, 10.0, 30.0, 5.0]))
+    assert calm.status == "pass" and abs(calm.value - 30.0) < 1e-12 and calm.sample_index == 2
+    near = attitude_excursion(np.radians([0.0, EXCURSION_WARN_DEG + 1.0]))
+    assert near.status == "warn"
+    tumble = attitude_excursion(np.radians([0.0, 45.0, 90.0, 170.0, 10.0]))
+    assert tumble.status == "fail" and tumble.sample_index == 3 and tumble.limit == 90.0

@@ -304,6 +304,9 @@ class SimulationDocument(BaseModel):
     sample_s: float
     orbit_period_s: float
     integrator: Integrator
+    verdicts: list[VerdictOut] = Field(
+        description="Dynamic rows of Table 2 judged on the simulated history."
+    )
     result: SimulationColumns
 
 

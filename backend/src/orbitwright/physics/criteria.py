@@ -159,3 +159,38 @@ def share_stable(t_s: NDArray[np.float64], step_index: NDArray[np.int64],
     total = float(dur.sum())
     overall = float(stable.sum() / total) if total > 0.0 else float(np.mean(m > 0.0))
     return overall, per_step
+
+
+EXCURSION_WARN_DEG = 60.0
+"""Attitude excursion above which a simulated history is flagged (warn) before it reaches
+the 90° at which gravity gradient no longer restores it."""
+
+
+def attitude_excursion(axis_deviation_rad: NDArray[np.float64]) -> Verdict:
+    r"""Table 2, rows *magnitude change of MOI* and *speed of MOI change*, judged on a simulated
+    history: "change of speed should be controlled so that GG can be restored before attitude
+    exceeds 90 deg" (paper §III.B-C).
+
+    The excursion is the largest angle between a body axis and the LVLH axis of the same name,
+    :math:`\arccos\min_i C_{ii}`; it passes 90° when the structure tumbles. *warn* above
+    :data:`EXCURSION_WARN_DEG`, *fail* at 90°.
+    """
+    dev = np.degrees(np.asarray(axis_deviation_rad, dtype=float))
+    worst = int(np.argmax(dev))
+    value = float(dev[worst])
+    status: Status
+    if value >= 90.0:
+        status = "fail"
+        why = (f"the attitude leaves LVLH by {value:.1f}°, past the 90° beyond which gravity "
+               "gradient no longer restores it: the structure tumbles (paper §III.B, Table 2: "
+               "control the speed of the MOI change).")
+    elif value >= EXCURSION_WARN_DEG:
+        status = "warn"
+        why = (f"the attitude leaves LVLH by up to {value:.1f}°, within "
+               f"{90.0 - value:.0f}° of the 90° limit (paper §III.B, Table 2).")
+    else:
+        status = "pass"
+        why = (f"the attitude stays within {value:.1f}° of LVLH, under the 90° limit "
+               "(paper §III.B, Table 2).")
+    return Verdict("attitude_excursion", "Attitude restored before it exceeds 90°", status,
+                   value, 90.0, "deg", worst, why)
