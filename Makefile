@@ -9,14 +9,43 @@ STAMP := $(VENV)/.installed-stamp
 HOST ?= $(or $(ORBITWRIGHT_HOST),127.0.0.1)
 PORT ?= $(or $(ORBITWRIGHT_PORT),8000)
 
-.PHONY: run test lint typecheck pytest schema presets bench
+.PHONY: run test lint typecheck pytest pg-server schema presets bench load frontend vitest \
+	chromium bench-frontend
 
 $(STAMP): backend/pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet -e 'backend[dev]'
 	touch $(STAMP)
 
-run: $(STAMP)
+# The dashboard (frontend/): npm ci from the committed lock file, then a Vite build into
+# frontend/dist, which the backend serves at /. Rebuilt only when a source is newer.
+FRONTEND_DEPS := frontend/node_modules/.package-lock.json
+FRONTEND_SRC := $(shell find frontend/src -type f 2>/dev/null) frontend/index.html \
+	frontend/package.json frontend/package-lock.json frontend/vite.config.ts frontend/tsconfig.json
+
+$(FRONTEND_DEPS): frontend/package.json frontend/package-lock.json
+	cd frontend && npm ci --no-audit --no-fund
+	touch $(FRONTEND_DEPS)
+
+frontend/dist/index.html: $(FRONTEND_DEPS) $(FRONTEND_SRC)
+	cd frontend && npm run build
+
+frontend: frontend/dist/index.html
+
+vitest: $(FRONTEND_DEPS)
+	cd frontend && npm test
+
+# The end-to-end tests drive Debian's chromium (never a browser downloaded by Playwright).
+chromium:
+	@if [ -x /usr/bin/chromium ]; then :; \
+	elif [ "$$(id -u)" = 0 ] && command -v apt-get >/dev/null; then \
+	  echo "installing Debian's chromium for the end-to-end tests"; \
+	  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq \
+	    chromium fonts-dejavu-core >/dev/null; \
+	else echo "no /usr/bin/chromium: install Debian's chromium (apt-get install chromium)"; \
+	  exit 1; fi
+
+run: $(STAMP) frontend
 	$(BIN)/uvicorn orbitwright.api:app --host $(HOST) --port $(PORT)
 
 lint: $(STAMP)
@@ -25,10 +54,23 @@ lint: $(STAMP)
 typecheck: $(STAMP)
 	$(BIN)/mypy --config-file backend/pyproject.toml backend/src
 
-pytest: $(STAMP)
-	$(BIN)/pytest -q tests
+# The tests run on a throwaway data directory (the plan store of `make run` is ./data).
+pytest: $(STAMP) pg-server frontend chromium
+	data=$$(mktemp -d) && trap 'rm -rf "$$data"' EXIT && \
+	  ORBITWRIGHT_DATA_DIR="$$data" $(BIN)/pytest -q tests
 
-test: lint typecheck pytest
+# The PostgreSQL tests start a server of their own (initdb + pg_ctl on a free port); install
+# Debian's postgresql where it is missing and apt-get runs as root. Never fails: without a
+# server those tests skip and say why.
+pg-server:
+	@if command -v pg_ctl >/dev/null || ls /usr/lib/postgresql/*/bin/pg_ctl >/dev/null 2>&1; \
+	then :; elif [ "$$(id -u)" = 0 ] && command -v apt-get >/dev/null; then \
+	  echo "installing Debian's postgresql for the PostgreSQL tests"; \
+	  (apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq \
+	    postgresql >/dev/null) || echo "postgresql could not be installed: its tests will skip"; \
+	else echo "no PostgreSQL server and no apt-get as root: the PostgreSQL tests will skip"; fi
+
+test: lint typecheck vitest pytest
 
 # Regenerate the committed JSON Schema of the plan and the preset plans from the code.
 schema: $(STAMP)
@@ -40,3 +82,11 @@ presets: $(STAMP)
 bench: $(STAMP)
 	$(BIN)/python bench/bench_analyze.py
 	$(BIN)/python bench/bench_api.py
+
+# Dashboard edit-to-verdict round trip in a real browser (docs/benchmarks.md, "Dashboard").
+bench-frontend: $(STAMP) frontend chromium
+	$(BIN)/python bench/bench_frontend.py
+
+# Load test (docs/benchmarks.md, "Load test"): 60 s of checks and saves beside two simulations.
+load: $(STAMP)
+	$(BIN)/python bench/load_test.py --seconds 60

@@ -1,6 +1,8 @@
-# Orbitwright: the API service. (PostgreSQL storage and the dashboard arrive with their
-# own issues.) No Docker engine runs on the development machines: tests/test_deployment.py
-# checks this file against the code.
+# Orbitwright: the API service (with the 3D viewer) and its PostgreSQL database.
+#   docker compose up --build    then http://127.0.0.1:8000 (API docs at /docs)
+# Set POSTGRES_PASSWORD (and ORBITWRIGHT_TOKEN to require a bearer token) in the environment or
+# in an .env file beside this one. No Docker engine runs on the development machines:
+# tests/test_deployment.py checks this file against the code.
 services:
   app:
     build:
@@ -8,12 +10,43 @@ services:
       dockerfile: Dockerfile
     command: ["uvicorn", "orbitwright.api:app", "--host", "0.0.0.0", "--port", "8000"]
     ports:
-      - "127.0.0.1:8000:8000"
+      - "127.0.0.1:8000:8000"  # the API
+      - "127.0.0.1:8080:8080"  # the viser 3D viewer
     environment:
       ORBITWRIGHT_PRESETS_DIR: /app/shared/presets
+      DATABASE_URL: postgresql://orbitwright:${POSTGRES_PASSWORD:-orbitwright}@db:5432/orbitwright
+      ORBITWRIGHT_TOKEN: ${ORBITWRIGHT_TOKEN:-}
+      ORBITWRIGHT_CORS_ORIGINS: ${ORBITWRIGHT_CORS_ORIGINS:-}
+      ORBITWRIGHT_WORKERS: ${ORBITWRIGHT_WORKERS:-2}
+      ORBITWRIGHT_MAX_BODY_BYTES: ${ORBITWRIGHT_MAX_BODY_BYTES:-8388608}
+      ORBITWRIGHT_VISER_HOST: 0.0.0.0  # inside the container; published on loopback above
+      ORBITWRIGHT_VISER_PORT: "8080"
+    depends_on:
+      db:
+        condition: service_healthy
     healthcheck:
       test: ["CMD", "python", "-c",
              "import urllib.request; urllib.request.urlopen('http://127.0.0.1:8000/api/health')"]
       interval: 10s
       timeout: 3s
       retries: 5
+      start_period: 20s
+    restart: unless-stopped
+
+  db:
+    image: postgres:15
+    environment:
+      POSTGRES_USER: orbitwright
+      POSTGRES_PASSWORD: ${POSTGRES_PASSWORD:-orbitwright}
+      POSTGRES_DB: orbitwright
+    volumes:
+      - pgdata:/var/lib/postgresql/data
+    healthcheck:
+      test: ["CMD-SHELL", "pg_isready -U orbitwright -d orbitwright"]
+      interval: 5s
+      timeout: 3s
+      retries: 10
+    restart: unless-stopped
+
+volumes:
+  pgdata:

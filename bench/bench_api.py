@@ -47,7 +47,7 @@ def main() -> None:
     proc = subprocess.Popen(
         [sys.executable, "-m", "uvicorn", "orbitwright.api:app", "--host", "127.0.0.1",
          "--port", str(port), "--log-level", "warning", "--no-access-log"],
-        cwd=REPO, env=dict(os.environ),
+        cwd=REPO, env=dict(os.environ), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
     )
     url = f"http://127.0.0.1:{port}"
     try:

@@ -18,6 +18,20 @@ from orbitwright.api import create_app
 REPO = Path(__file__).resolve().parents[1]
 
 
+@pytest.fixture(scope="session", autouse=True)
+def data_dir(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Path]:
+    """A throwaway data directory for the whole session (the plan store of `make run` is
+    ./data and must never see test plans)."""
+    path = tmp_path_factory.mktemp("data")
+    old = os.environ.get("ORBITWRIGHT_DATA_DIR")
+    os.environ["ORBITWRIGHT_DATA_DIR"] = str(path)
+    yield path
+    if old is None:
+        del os.environ["ORBITWRIGHT_DATA_DIR"]
+    else:
+        os.environ["ORBITWRIGHT_DATA_DIR"] = old
+
+
 @pytest.fixture(scope="session")
 def client() -> Iterator[TestClient]:
     """The real application, called in-process through httpx."""

@@ -5,8 +5,12 @@ from __future__ import annotations
 import re
 from pathlib import Path
 
+import pytest
 import yaml
 from orbitwright.api import app
+from orbitwright.core.config import ENVIRONMENT_VARIABLES, Settings
+from orbitwright.viewer import hub as viewer_hub
+from sqlalchemy import make_url
 
 REPO = Path(__file__).resolve().parents[1]
 
@@ -48,9 +52,78 @@ def test_app_command_names_the_real_asgi_app_and_its_port_is_published() -> None
 def test_environment_variables_are_read_by_the_code() -> None:
     src = "\n".join(p.read_text() for p in (REPO / "backend" / "src").rglob("*.py"))
     for svc in _compose()["services"].values():  # type: ignore[union-attr]
+        if "build" not in svc:  # an image of someone else's (PostgreSQL): see below
+            continue
         for var in (svc.get("environment") or {}):
             assert var in src, f"{var} is set in docker-compose.yml but no code reads it"
     for var in re.findall(r"^ENV\s+(.*)$", (REPO / "Dockerfile").read_text(), flags=re.M):
         for name in re.findall(r"([A-Z_]+)=", var):
             if name.startswith("ORBITWRIGHT_"):
                 assert name in src, name
+
+
+def _interpolated(value: object) -> str:
+    """A compose value with ``${VAR:-default}`` replaced by its default."""
+    return re.sub(r"\$\{[A-Z_]+:-([^}]*)\}", r"\1", str(value))
+
+
+def test_postgresql_service_with_a_named_volume_is_what_the_app_connects_to() -> None:
+    doc = _compose()
+    services = doc["services"]
+    assert isinstance(services, dict)
+    db, app_svc = services["db"], services["app"]
+    assert db["image"].startswith("postgres:")
+    volumes = doc["volumes"]
+    assert isinstance(volumes, dict)
+    for mount in db["volumes"]:
+        name, target = mount.split(":")[:2]
+        assert name in volumes and target == "/var/lib/postgresql/data"
+    url = make_url(_interpolated(app_svc["environment"]["DATABASE_URL"]))
+    env = {k: _interpolated(v) for k, v in db["environment"].items()}
+    assert url.get_backend_name() == "postgresql" and url.host == "db" and url.port == 5432
+    assert (url.username, url.password, url.database) == (
+        env["POSTGRES_USER"], env["POSTGRES_PASSWORD"], env["POSTGRES_DB"])
+    assert Settings(database_url=str(url)).store_url().startswith("postgresql+psycopg://")
+    assert app_svc["depends_on"]["db"]["condition"] == "service_healthy"
+    assert "db" not in [p.split(":")[0] for p in app_svc.get("ports", [])]
+    assert not db.get("ports"), "the database is reached on the compose network only"
+
+
+def test_every_service_has_a_health_check_and_the_app_checks_its_health_route() -> None:
+    services = _compose()["services"]
+    assert isinstance(services, dict)
+    for name, svc in services.items():
+        assert svc["healthcheck"]["test"], name
+    probe = " ".join(services["app"]["healthcheck"]["test"])
+    assert "/api/health" in probe
+    assert "/api/health" in app.openapi()["paths"]
+
+
+def test_the_viewer_port_is_published_exposed_and_the_settings_default() -> None:
+    svc = _compose()["services"]["app"]  # type: ignore[index]
+    port = str(svc["environment"]["ORBITWRIGHT_VISER_PORT"])
+    assert port == str(Settings().viser_port) == str(viewer_hub.DEFAULT_PORT)
+    assert port in [p.split(":")[-1] for p in svc["ports"]]
+    expose = re.findall(r"^EXPOSE\s+(.+)$", (REPO / "Dockerfile").read_text(), flags=re.M)
+    assert port in " ".join(expose).split()
+
+
+def test_every_setting_is_read_from_its_variable_and_documented_with_its_default(
+        monkeypatch: pytest.MonkeyPatch) -> None:
+    readme = (REPO / "README.md").read_text()
+    rows = {m[0]: m[1] for m in re.findall(r"^\| `([A-Z_]+)` \| `?([^|`]*)`? \|", readme, re.M)}
+    defaults = Settings.model_construct()
+    for var, name in ENVIRONMENT_VARIABLES.items():
+        assert name in Settings.model_fields, var
+        assert var in rows, f"{var} is not in the README's configuration table"
+        default = getattr(defaults, name)
+        shown = rows[var].strip()
+        if default is None or default == []:
+            assert shown in ("", "unset", "none"), (var, shown)
+        else:
+            assert shown == str(default), (var, shown, default)
+    monkeypatch.setenv("ORBITWRIGHT_VIEW_IDLE_S", "12.5")
+    monkeypatch.setenv("ORBITWRIGHT_MAX_QUEUED_JOBS", "3")
+    s = Settings()
+    assert (s.view_idle_s, s.max_queued_jobs) == (12.5, 3)
+    assert Settings.model_fields["view_idle_s"].default == viewer_hub.DEFAULT_IDLE_S

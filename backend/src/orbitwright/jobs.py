@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import logging
 import multiprocessing as mp
+import os
 import queue
 import threading
 import time
@@ -66,6 +67,8 @@ def _worker_main(tasks: Any, events: Any, cancel: SynchronizedArray[Any]) -> Non
     from orbitwright import simulation
     from orbitwright.physics.dynamics import SimulationCancelled
 
+    # below the server in priority, so that checks and saves keep answering while it integrates
+    os.nice(10)
     while True:
         task = tasks.get()
         if task is None:

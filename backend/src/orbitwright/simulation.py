@@ -1,9 +1,12 @@
 """Simulation of a plan: options, limits and the column output of the API (degrees at the
 boundary), shared by the synchronous endpoint, the job workers and scripts.
 
-The physics is in :mod:`orbitwright.physics.dynamics`; this module turns a plan and a few
-options into a call of :func:`~orbitwright.physics.dynamics.simulate` and its result into
-equal-length column arrays (JSON or CSV).
+The physics is in :mod:`orbitwright.physics.dynamics` (rigid and kinematic) and
+:mod:`orbitwright.physics.multibody` (dynamic: parts on compliant joints); this module turns a
+plan and a few options into a call of their ``simulate`` and its result into equal-length
+column arrays (JSON or CSV). The dynamic model adds, per part on a joint, the columns
+``joint_<id>_translation_m``, ``joint_<id>_translation_deflection_m``,
+``joint_<id>_rotation_deg`` and ``joint_<id>_deflection_deg`` (null while the part is absent).
 """
 
 from __future__ import annotations
@@ -16,11 +19,11 @@ from typing import Any, Literal
 
 import numpy as np
 
-from orbitwright.physics import criteria, dynamics
+from orbitwright.physics import criteria, dynamics, multibody
 from orbitwright.physics.construction import ConstructionSequence
 from orbitwright.physics.torques import GravityGradient, TorqueModel
 from orbitwright.plan import convert
-from orbitwright.plan.schema import Plan
+from orbitwright.plan.schema import AddAction, Plan
 
 TORQUE_MODELS: dict[str, Callable[[], TorqueModel]] = {
     "gravity_gradient": GravityGradient,
@@ -28,7 +31,8 @@ TORQUE_MODELS: dict[str, Callable[[], TorqueModel]] = {
 """Torque models a request may name (solar pressure, magnetic and drag come with the
 disturbance issue)."""
 
-ModelName = Literal["rigid", "kinematic"]
+ModelName = Literal["rigid", "kinematic", "dynamic"]
+Result = dynamics.SimulationResult | multibody.MultibodyResult
 
 
 @dataclass(frozen=True)
@@ -41,6 +45,13 @@ class Limits:
     sync_max_orbits: float = 25.0
     sync_max_components: int = 50
     sync_max_samples: int = 50_000
+    max_bodies: int = 60
+    """Dynamic model: bodies present at once (the base counts as one)."""
+    sync_max_bodies: int = 12
+    max_joint_steps: int = 2_000_000
+    """Dynamic model: integration steps the joint stiffness implies over the run
+    (:meth:`orbitwright.physics.multibody.MultibodySequence.implied_steps`)."""
+    sync_max_joint_steps: int = 20_000
 
 
 class LimitError(ValueError):
@@ -65,6 +76,8 @@ class Prepared:
     orbit_rate_rad_s: float
     period_s: float
     components: int
+    bodies: int = 1
+    """Dynamic model: most bodies at once (1 otherwise)."""
 
 
 def prepare(plan: Plan, *, model: ModelName = "kinematic", torques: tuple[str, ...] = (
@@ -90,10 +103,20 @@ def prepare(plan: Plan, *, model: ModelName = "kinematic", torques: tuple[str, .
                              + ", ".join(sorted(TORQUE_MODELS)))
     if len(set(torques)) != len(torques):
         raise LimitError("torques", "each torque may be named once")
-    seq = sequence or convert.sequence(plan)
+    mbs: multibody.MultibodySequence | None = None
+    seq: ConstructionSequence | None = None
+    if model == "dynamic":
+        if not _has_joints(plan):
+            raise LimitError("model", "the dynamic model needs at least one component with a "
+                             "joint (components without one are rigid); use rigid or kinematic")
+        mbs = convert.multibody_sequence(plan)
+        plan_end = mbs.t_end_s
+    else:
+        seq = sequence or convert.sequence(plan)
+        plan_end = seq.t_end_s
     orbit = convert.orbit(plan.orbit)
     period = orbit.period_s
-    t_end = float(t_end_s) if t_end_s is not None else seq.t_end_s + 2.0 * period
+    t_end = float(t_end_s) if t_end_s is not None else plan_end + 2.0 * period
     if t_end > limits.max_orbits * period:
         raise LimitError("t_end_s", f"t_end_s = {t_end:.6g} s is {t_end / period:.1f} orbits, "
                          f"above the limit of {limits.max_orbits:g} orbits")
@@ -101,11 +124,16 @@ def prepare(plan: Plan, *, model: ModelName = "kinematic", torques: tuple[str, .
         sample = max(period / 100.0, t_end / (limits.max_samples - 1))
     else:
         sample = float(sample_s)
-    samples = math.floor(t_end / sample) + 2
+    ratio = t_end / sample
+    samples = math.floor(ratio) + 2 if math.isfinite(ratio) and ratio < 1e15 else 10**15
     if samples > limits.max_samples:
         raise LimitError("sample_s", f"{samples} samples (t_end_s / sample_s) are above the "
                          f"limit of {limits.max_samples}; use a larger sample_s")
-    n_comp = max([len(plan.components)] + [len(b) for b in _present_counts(seq)])
+    if mbs is not None:
+        n_comp = max(len(plan.components), mbs.max_components)
+    else:
+        assert seq is not None
+        n_comp = max([len(plan.components)] + [len(b) for b in _present_counts(seq)])
     if n_comp > limits.max_components:
         raise LimitError("plan", f"{n_comp} components are above the limit of "
                          f"{limits.max_components}")
@@ -122,8 +150,44 @@ def prepare(plan: Plan, *, model: ModelName = "kinematic", torques: tuple[str, .
             raise LimitError("sample_s", f"{samples} samples are past the synchronous budget "
                              f"of {limits.sync_max_samples}; submit it to POST "
                              "/api/v1/simulations (the job API)", use_jobs=True)
+    bodies = 1
+    if mbs is not None:
+        bodies = mbs.max_bodies
+        _check_joints(mbs, t_end, limits, synchronous)
     return Prepared(plan, model, tuple(torques), t_end, sample, orbit.rate_rad_s, period,
-                    n_comp)
+                    n_comp, bodies)
+
+
+def _has_joints(plan: Plan) -> bool:
+    if any(c.joint is not None for c in plan.components):
+        return True
+    return any(isinstance(a, AddAction) and a.component.joint is not None
+               for st in plan.steps for a in st.actions)
+
+
+def _check_joints(mbs: multibody.MultibodySequence, t_end: float, limits: Limits,
+                  synchronous: bool) -> None:
+    """The dynamic model's limits: bodies, and the steps the joint stiffness implies."""
+    nb = mbs.max_bodies
+    if nb > limits.max_bodies:
+        raise LimitError("plan", f"{nb} bodies (the base and every part on a joint) are above "
+                         f"the dynamic model's limit of {limits.max_bodies}")
+    steps = mbs.implied_steps(t_end)
+    w = mbs.fastest_joint_frequency_rad_s
+    why = (f"the joint stiffness implies about {steps} integration steps (fastest joint mode "
+           f"{w:.4g} rad/s, {multibody.STEPS_PER_PERIOD} steps a period over {t_end:.6g} s)")
+    if steps > limits.max_joint_steps:
+        raise LimitError("plan", f"{why}, above the limit of {limits.max_joint_steps}; soften "
+                         "or lock (null stiffness) the stiffest joints, or shorten t_end_s")
+    if synchronous:
+        if nb > limits.sync_max_bodies:
+            raise LimitError("plan", f"{nb} bodies are past the synchronous budget of "
+                             f"{limits.sync_max_bodies}; submit it to POST /api/v1/simulations "
+                             "(the job API)", use_jobs=True)
+        if steps > limits.sync_max_joint_steps:
+            raise LimitError("plan", f"{why}, past the synchronous budget of "
+                             f"{limits.sync_max_joint_steps}; submit it to POST "
+                             "/api/v1/simulations (the job API)", use_jobs=True)
 
 
 def _present_counts(seq: ConstructionSequence) -> list[dict[str, Any]]:
@@ -132,10 +196,23 @@ def _present_counts(seq: ConstructionSequence) -> list[dict[str, Any]]:
 
 def run(p: Prepared, progress: Callable[[float], None] | None = None,
         should_stop: Callable[[], bool] | None = None,
-        max_segment_s: float | None = None) -> dynamics.SimulationResult:
+        max_segment_s: float | None = None) -> Result:
     """Run a prepared simulation (raises :class:`dynamics.SimulationCancelled` on stop)."""
-    seq = convert.sequence(p.plan)
     att = p.plan.initial_attitude
+    if p.model == "dynamic":
+        return multibody.simulate(
+            convert.multibody_sequence(p.plan),
+            orbit_rate_rad_s=p.orbit_rate_rad_s,
+            t_end_s=p.t_end_s,
+            sample_s=p.sample_s,
+            initial_angles_rad=np.radians(att.angles_deg),
+            initial_rates_rad_s=np.radians(att.rates_deg_s),
+            torques=[TORQUE_MODELS[n]() for n in p.torques],
+            progress=progress,
+            should_stop=should_stop,
+            max_segment_s=max_segment_s,
+        )
+    seq = convert.sequence(p.plan)
     return dynamics.simulate(
         seq,
         orbit_rate_rad_s=p.orbit_rate_rad_s,
@@ -151,7 +228,7 @@ def run(p: Prepared, progress: Callable[[float], None] | None = None,
     )
 
 
-def columns(r: dynamics.SimulationResult) -> dict[str, Any]:
+def columns(r: Result) -> dict[str, Any]:
     """Equal-length column arrays in API units (deg, deg/s; SI otherwise)."""
     deg = np.degrees
     out: dict[str, Any] = {
@@ -176,10 +253,16 @@ def columns(r: dynamics.SimulationResult) -> dict[str, Any]:
     }
     for name, v in r.torques_n_m.items():
         out[f"torque_{name}_n_m"] = v
+    if isinstance(r, multibody.MultibodyResult):
+        for key in r.joint_ids:
+            out[f"joint_{key}_translation_m"] = r.joint_translation_m[key]
+            out[f"joint_{key}_translation_deflection_m"] = r.joint_translation_deflection_m[key]
+            out[f"joint_{key}_rotation_deg"] = deg(r.joint_rotation_rad[key])
+            out[f"joint_{key}_deflection_deg"] = deg(r.joint_deflection_rad[key])
     return out
 
 
-def document(p: Prepared, r: dynamics.SimulationResult) -> dict[str, Any]:
+def document(p: Prepared, r: Result) -> dict[str, Any]:
     """The API's simulation result: options as run, integrator settings and the columns."""
     return {
         "model": p.model,
@@ -194,7 +277,7 @@ def document(p: Prepared, r: dynamics.SimulationResult) -> dict[str, Any]:
     }
 
 
-def _verdict(v: criteria.Verdict, r: dynamics.SimulationResult) -> dict[str, Any]:
+def _verdict(v: criteria.Verdict, r: Result) -> dict[str, Any]:
     return {"criterion": v.criterion, "title": v.title, "status": v.status, "value": v.value,
             "limit": v.limit, "unit": v.unit, "step_index": int(r.step_index[v.sample_index]),
             "t_s": float(r.t_s[v.sample_index]), "explanation": v.explanation}

@@ -6,7 +6,7 @@ from typing import Annotated, Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Discriminator, Field, Tag
 
-from orbitwright.plan.schema import Component, Finite, InitialAttitude, Orbit, Plan, Vec3
+from orbitwright.plan.schema import Component, InitialAttitude, MomentRow, Orbit, Plan
 
 RegionName = Literal["lagrange", "debra_delp", "unstable"]
 ModeName = Literal["pitch", "roll_yaw_divergent", "roll_yaw_oscillatory"]
@@ -25,8 +25,14 @@ class Health(BaseModel):
 # -- stability -------------------------------------------------------------------------------
 
 
-Diagonal = tuple[Finite, Finite, Finite]
-Tensor = tuple[Vec3, Vec3, Vec3]
+Vec3 = Annotated[list[float], Field(min_length=3, max_length=3)]
+"""A vector in a response (inputs carry their own bounds, see orbitwright.plan.schema). A
+list of three rather than a tuple, so that the OpenAPI schema has no ``prefixItems``, which
+some OpenAPI 3.1 tools (Schemathesis 4) mis-read."""
+Tensor = Annotated[list[Vec3], Field(min_length=3, max_length=3)]
+Diagonal = MomentRow
+TensorIn = tuple[MomentRow, MomentRow, MomentRow]
+Pair = Annotated[list[float], Field(min_length=2, max_length=2)]
 
 
 def _inertia_form(v: Any) -> str:
@@ -35,7 +41,7 @@ def _inertia_form(v: Any) -> str:
 
 
 InertiaInput = Annotated[
-    Annotated[Tensor, Tag("tensor")] | Annotated[Diagonal, Tag("diagonal")],
+    Annotated[TensorIn, Tag("tensor")] | Annotated[Diagonal, Tag("diagonal")],
     Discriminator(_inertia_form),
 ]
 
@@ -53,7 +59,7 @@ class StabilityRequest(_In):
 
 class Frequencies(BaseModel):
     pitch: float | None = Field(description="Ω√(3k_pitch), rad/s; null where pitch is unstable.")
-    roll_yaw: tuple[float, float] | None = Field(
+    roll_yaw: Annotated[list[float], Field(min_length=2, max_length=2)] | None = Field(
         description="The two roll-yaw frequencies (higher first), rad/s; null where unstable."
     )
 
@@ -114,20 +120,20 @@ class StabilityResponse(BaseModel):
 class MapCurve(BaseModel):
     name: str
     label: str
-    points: list[tuple[float, float]]
+    points: list[Pair]
 
 
 class MapRegion(BaseModel):
     name: RegionName
     label: str
     stable_with_damping: bool
-    polygon: list[tuple[float, float]]
+    polygon: list[Pair]
 
 
 class StabilityMapResponse(BaseModel):
     x_axis: Literal["k_roll"]
     y_axis: Literal["k_yaw"]
-    limits: tuple[float, float]
+    limits: Pair
     boundaries: list[MapCurve]
     regions: list[MapRegion]
 
@@ -245,10 +251,13 @@ def dump(model: BaseModel) -> dict[str, Any]:
 class SimulationOptions(_In):
     """How to simulate a plan."""
 
-    model: Literal["rigid", "kinematic"] = Field(
+    model: Literal["rigid", "kinematic", "dynamic"] = Field(
         "kinematic",
         description="rigid: the structure frozen as it is at t = 0; kinematic: the plan's "
-        "steps drive I(t) and h(t) (paper eqs. 18-22).",
+        "steps drive I(t) and h(t) (paper eqs. 18-22); dynamic: components with a joint hang "
+        "on compliant joints (springs and dampers, paper §III.E) with gravity gradient on "
+        "every body; moves along a joint axis and rotations about a hinge drive the joints' "
+        "setpoints, other motions are refused.",
     )
     torques: list[str] = Field(["gravity_gradient"], max_length=10,
                                description="External torques; [] is torque-free.")

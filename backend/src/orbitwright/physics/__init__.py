@@ -11,6 +11,7 @@ Modules are named after the physics they hold:
 - :mod:`~orbitwright.physics.criteria` - the static criteria of the paper's Table 2.
 - :mod:`~orbitwright.physics.torques` - external torque models (gravity gradient, ...).
 - :mod:`~orbitwright.physics.dynamics` - nonlinear attitude simulation, rigid and kinematic.
+- :mod:`~orbitwright.physics.multibody` - dynamic multibody (compliant joints, chain, octopus).
 
 SI units and radians everywhere inside this package.
 """

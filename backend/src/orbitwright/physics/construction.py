@@ -328,12 +328,29 @@ class _PreparedStep:
     present: tuple[str, ...]  # ids present during the step (after adds/removes)
 
 
-def _sums(bodies: Sequence[Body]) -> tuple[float, FloatArray, FloatArray]:
+_Props = tuple[float, FloatArray, FloatArray]
+
+
+def _sums(bodies: Sequence[Body], cache: dict[int, _Props] | None = None
+          ) -> tuple[float, FloatArray, FloatArray]:
+    """Mass, first moment Σ m c and second moment about the origin of ``bodies``.
+
+    ``cache`` maps ``id(body)`` to its (mass, CG, inertia): bodies are immutable and a
+    sequence keeps every one alive, so each is computed once however many steps it stays.
+    """
     if not bodies:
         return 0.0, np.zeros(3), np.zeros((3, 3))
-    m = np.array([b.mass_kg for b in bodies], dtype=float)
-    c = np.array([b.cg_m for b in bodies], dtype=float)
-    j = np.array([b.inertia_cg_kg_m2 for b in bodies], dtype=float)
+    props = []
+    for b in bodies:
+        p = cache.get(id(b)) if cache is not None else None
+        if p is None:
+            p = (b.mass_kg, b.cg_m, b.inertia_cg_kg_m2)
+            if cache is not None:
+                cache[id(b)] = p
+        props.append(p)
+    m = np.array([p[0] for p in props], dtype=float)
+    c = np.array([p[1] for p in props], dtype=float)
+    j = np.array([p[2] for p in props], dtype=float)
     return float(m.sum()), (m[:, None] * c).sum(axis=0), j.sum(axis=0) + parallel_axis(m, c).sum(0)
 
 
@@ -365,9 +382,10 @@ class ConstructionSequence:
         self._prepared: list[_PreparedStep] = []
         self._bodies_after: list[dict[str, Body]] = []
         bodies = dict(initial)
+        self._props: dict[int, _Props] = {}
         t = 0.0
         for si, step in enumerate(self.steps):
-            prepared, bodies = self._prepare(si, step, bodies, t)
+            prepared, bodies = self._prepare(si, step, bodies, t, self._props)
             self._prepared.append(prepared)
             self._bodies_after.append(bodies)
             t += prepared.duration_s
@@ -377,7 +395,7 @@ class ConstructionSequence:
 
     @staticmethod
     def _prepare(
-        si: int, step: Step, bodies: dict[str, Body], start_s: float
+        si: int, step: Step, bodies: dict[str, Body], start_s: float, cache: dict[int, _Props]
     ) -> tuple[_PreparedStep, dict[str, Body]]:
         bodies = dict(bodies)
         loc = ("steps", si, "actions")
@@ -455,7 +473,7 @@ class ConstructionSequence:
             motions[cid] = motion
             duration = max(duration, motion.duration_s)
         static = [b for k, b in bodies.items() if k not in motions]
-        sm, sf, ss = _sums(static)
+        sm, sf, ss = _sums(static, cache)
         prepared = _PreparedStep(
             si, step.name, start_s, duration, sm, sf, ss, list(motions.values()), tuple(bodies)
         )
@@ -496,7 +514,7 @@ class ConstructionSequence:
 
     def initial_configuration(self) -> Configuration:
         """The structure at t = 0, before the first step (``step_index`` = -1)."""
-        m, f, s = _sums(list(self.initial.values()))
+        m, f, s = _sums(list(self.initial.values()), self._props)
         return self._assemble(
             np.zeros(1), np.full(1, -1, dtype=np.int64), np.full(1, m), np.tile(f, (1, 1)),
             np.tile(s, (1, 1, 1)), [],
@@ -572,7 +590,7 @@ class ConstructionSequence:
         counts = np.array([1] + [samples_per_step if p.duration_s > 0 else 1 for p in steps])
         offsets = np.concatenate([[0], np.cumsum(counts)])
         n = int(offsets[-1])
-        m0, f0, s0 = _sums(list(self.initial.values()))
+        m0, f0, s0 = _sums(list(self.initial.values()), self._props)
         mass = np.repeat(np.array([m0] + [p.static_mass for p in steps]), counts)
         first = np.repeat(np.array([f0] + [p.static_first for p in steps]), counts, axis=0)
         second = np.repeat(np.array([s0] + [p.static_second for p in steps]), counts, axis=0)

@@ -430,7 +430,8 @@ def inertia_defects(inertia_kg_m2: ArrayLike, rel_tol: float = 1e-9) -> list[str
     problems = []
     if np.max(np.abs(j - j.T)) > rel_tol * scale:
         problems.append("must be symmetric")
-    w = np.linalg.eigvalsh(0.5 * (j + j.T))
+    # eigenvalues of the tensor scaled to unit size (no overflow), then scaled back
+    w = np.linalg.eigvalsh(0.5 * (j + j.T) / scale) * scale
     if w[0] < -rel_tol * scale:
         problems.append(
             f"must be positive semi-definite (smallest principal moment {w[0]:.6g} kg·m²)"

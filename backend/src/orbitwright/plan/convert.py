@@ -8,6 +8,7 @@ import numpy as np
 
 from orbitwright.physics import construction as cs
 from orbitwright.physics import mass_properties as mp
+from orbitwright.physics import multibody as mb
 from orbitwright.physics.orbit import CircularOrbit
 from orbitwright.physics.rotations import dcm_from_euler321
 from orbitwright.plan import schema as s
@@ -66,3 +67,38 @@ def sequence(plan: s.Plan) -> cs.ConstructionSequence:
     initial = {c.id: body(c) for c in plan.components}
     steps = [cs.Step(st.name, tuple(action(a) for a in st.actions)) for st in plan.steps]
     return cs.ConstructionSequence(initial, steps)
+
+
+def joint(j: s.Joint) -> mb.Joint:
+    """The physics joint of a plan joint (null stiffness: locked, ``inf``)."""
+    k = [j.stiffness.translation_n_m, *j.stiffness.rotation_n_m_rad]
+    c = [j.damping.translation_n_s_m, *j.damping.rotation_n_m_s_rad]
+    return mb.Joint(j.parent, np.array(j.anchor_m, dtype=float), np.array(s.axis_vector(j.axis)),
+                    np.array([math.inf if v is None else v for v in k], dtype=float),
+                    np.array(c, dtype=float))
+
+
+def multibody_sequence(plan: s.Plan) -> mb.MultibodySequence:
+    """The plan as parts on joints (the dynamic model): components with a ``joint`` hang on
+    their parents, the others form the base body; an ``add`` of a component with a joint
+    attaches it.
+
+    Raises
+    ------
+    orbitwright.physics.construction.SequenceError
+        With the location of the offending field in the plan (also for actions the dynamic
+        model does not support).
+    """
+    initial = {c.id: body(c) for c in plan.components}
+    joints = {c.id: joint(c.joint) for c in plan.components if c.joint is not None}
+    steps = []
+    for st in plan.steps:
+        actions: list[mb.Action] = []
+        for a in st.actions:
+            if isinstance(a, s.AddAction) and a.component.joint is not None:
+                actions.append(mb.Attach(a.component.id, body(a.component),
+                                         joint(a.component.joint)))
+            else:
+                actions.append(action(a))
+        steps.append(mb.Step(st.name, tuple(actions)))
+    return mb.MultibodySequence(initial, joints, steps)

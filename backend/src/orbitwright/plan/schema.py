@@ -15,16 +15,44 @@ from __future__ import annotations
 from typing import Annotated, Literal
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field, ValidationInfo, field_validator
+from pydantic import (
+    BaseModel,
+    ConfigDict,
+    Field,
+    ValidationError,
+    ValidationInfo,
+    field_validator,
+    model_validator,
+)
+from pydantic_core import InitErrorDetails, PydanticCustomError
 
 from orbitwright.physics.mass_properties import inertia_defects
 
 SCHEMA_VERSION = 1
 """Version of the plan document this code writes and reads."""
 
-Finite = Annotated[float, Field(allow_inf_nan=False)]
+MAX_LENGTH_M = 1.0e7
+"""Largest coordinate, size or length a plan may hold, m (10,000 km)."""
+MAX_MASS_KG = 1.0e12
+MAX_INERTIA_KG_M2 = 1.0e25
+MAX_SPEED_M_S = 1.0e4
+MAX_RATE_DEG_S = 1.0e4
+MAX_DURATION_S = 1.0e9
+
+Finite = Annotated[float, Field(allow_inf_nan=False, ge=-1.0e9, le=1.0e9)]
+"""A finite number of sane size (angles, rates, direction vectors)."""
 Positive = Annotated[float, Field(gt=0.0, allow_inf_nan=False)]
 Vec3 = tuple[Finite, Finite, Finite]
+Coordinate = Annotated[float, Field(allow_inf_nan=False, ge=-MAX_LENGTH_M, le=MAX_LENGTH_M)]
+Point = tuple[Coordinate, Coordinate, Coordinate]
+"""A point in the structure frame, m."""
+MomentRow = tuple[
+    Annotated[float, Field(allow_inf_nan=False, ge=-MAX_INERTIA_KG_M2, le=MAX_INERTIA_KG_M2)],
+    Annotated[float, Field(allow_inf_nan=False, ge=-MAX_INERTIA_KG_M2, le=MAX_INERTIA_KG_M2)],
+    Annotated[float, Field(allow_inf_nan=False, ge=-MAX_INERTIA_KG_M2, le=MAX_INERTIA_KG_M2)],
+]
+Length = Annotated[float, Field(gt=0.0, le=MAX_LENGTH_M, allow_inf_nan=False)]
+Speed = Annotated[float, Field(gt=0.0, le=MAX_SPEED_M_S, allow_inf_nan=False)]
 AxisName = Literal["x", "y", "z", "-x", "-y", "-z"]
 ComponentId = Annotated[
     str,
@@ -77,32 +105,77 @@ class InitialAttitude(_Strict):
     )
 
 
+# -- joints (dynamic multibody) --------------------------------------------------------------
+
+NonNegative = Annotated[float, Field(ge=0.0, le=1.0e15, allow_inf_nan=False)]
+Stiffness = Annotated[float, Field(gt=0.0, le=1.0e15, allow_inf_nan=False)] | None
+
+
+class JointStiffness(_Strict):
+    """Spring constants of the joint's four coordinates; null locks a coordinate (rigid)."""
+
+    translation_n_m: Stiffness = Field(
+        description="Slide along the attachment axis, N/m (> 0), or null: locked.")
+    rotation_n_m_rad: tuple[Stiffness, Stiffness, Stiffness] = Field(
+        description="Hinges about the joint's x, then y, then z axis, N·m/rad (> 0 each), or "
+        "null: locked.")
+
+
+class JointDamping(_Strict):
+    """Damper constants of the joint's four coordinates (≥ 0)."""
+
+    translation_n_s_m: NonNegative = Field(0.0, description="Slide damper, N·s/m.")
+    rotation_n_m_s_rad: tuple[NonNegative, NonNegative, NonNegative] = Field(
+        (0.0, 0.0, 0.0), description="Hinge dampers about x, y, z, N·m·s/rad.")
+
+
+class Joint(_Strict):
+    """A compliant joint to the parent (paper §III.A): a slide along ``axis`` and three hinges
+    about the joint's x, y (as turned by x) and z (as turned by x and y) axes through the pivot
+    ``anchor_m`` (+ slide), each with a spring and a damper. Used by the dynamic model only;
+    the rigid and kinematic models treat the part as rigidly attached."""
+
+    parent: ComponentId = Field(
+        description="Component id of the parent, or 'base' for the base body (the components "
+        "without a joint). Naming a component without a joint is the same as 'base'.")
+    anchor_m: Point = Field(description="Pivot, structure frame (every joint at rest), m.")
+    axis: AxisName | Vec3 = Field(description="Attachment axis, along which the slide moves.")
+    stiffness: JointStiffness
+    damping: JointDamping = Field(default_factory=JointDamping)
+
+    _check_axis = field_validator("axis")(_nonzero)
+
+
 # -- components ------------------------------------------------------------------------------
 
 
 class _ComponentBase(_Strict):
     id: ComponentId
-    mass_kg: Positive = Field(description="Mass, kg (> 0).")
+    mass_kg: Annotated[float, Field(gt=0.0, le=MAX_MASS_KG, allow_inf_nan=False)] = Field(
+        description="Mass, kg (> 0).")
     label: str | None = Field(None, max_length=200, description="Free text for people.")
+    joint: Joint | None = Field(
+        None, description="Attach the component to a parent through a compliant joint (the "
+        "dynamic model); without one it is part of the base body.")
 
 
 class PointComponent(_ComponentBase):
     """A point mass."""
 
     shape: Literal["point"] = "point"
-    position_m: Vec3
+    position_m: Point
 
 
 class RodComponent(_ComponentBase):
     """A slender uniform rod from ``start_m`` to ``end_m``."""
 
     shape: Literal["rod"] = "rod"
-    start_m: Vec3
-    end_m: Vec3
+    start_m: Point
+    end_m: Point
 
     @field_validator("end_m")
     @classmethod
-    def _length(cls, v: Vec3, info: ValidationInfo) -> Vec3:
+    def _length(cls, v: Point, info: ValidationInfo) -> Point:
         # a field validator, so that the error's location names end_m
         if info.data.get("start_m") == v:
             raise ValueError("a rod needs end_m different from start_m (zero length)")
@@ -113,8 +186,8 @@ class BoxComponent(_ComponentBase):
     """A solid uniform cuboid centred on ``position_m``."""
 
     shape: Literal["box"] = "box"
-    position_m: Vec3
-    size_m: tuple[Positive, Positive, Positive] = Field(description="Edges [x, y, z], m.")
+    position_m: Point
+    size_m: tuple[Length, Length, Length] = Field(description="Edges [x, y, z], m.")
     rotation_deg: Vec3 = Field(
         (0.0, 0.0, 0.0),
         description="Orientation of the box axes relative to the structure, [roll, pitch, yaw] "
@@ -131,8 +204,8 @@ class PlateComponent(_ComponentBase):
     """
 
     shape: Literal["plate"] = "plate"
-    position_m: Vec3
-    size_m: tuple[Positive, Positive] = Field(description="Edges [a, b], m.")
+    position_m: Point
+    size_m: tuple[Length, Length] = Field(description="Edges [a, b], m.")
     normal: AxisName | Vec3 = Field("z", description="Normal: an axis name or a vector.")
     rotation_deg: Vec3 = (0.0, 0.0, 0.0)
 
@@ -143,12 +216,14 @@ class InertiaComponent(_ComponentBase):
     """A body given by its CG and its inertia tensor about that CG (structure axes)."""
 
     shape: Literal["inertia"] = "inertia"
-    position_m: Vec3
-    inertia_kg_m2: tuple[Vec3, Vec3, Vec3] = Field(description="3×3 tensor about the CG, kg·m².")
+    position_m: Point
+    inertia_kg_m2: tuple[MomentRow, MomentRow, MomentRow] = Field(
+        description="3×3 tensor about the CG, kg·m².")
 
     @field_validator("inertia_kg_m2")
     @classmethod
-    def _physical(cls, v: tuple[Vec3, Vec3, Vec3]) -> tuple[Vec3, Vec3, Vec3]:
+    def _physical(cls, v: tuple[MomentRow, MomentRow, MomentRow]
+                  ) -> tuple[MomentRow, MomentRow, MomentRow]:
         problems = inertia_defects(np.array(v, dtype=float))
         if problems:
             raise ValueError("; ".join(problems))
@@ -184,12 +259,12 @@ class MoveAction(_Strict):
 
     kind: Literal["move"] = "move"
     component_id: ComponentId
-    path_m: list[Vec3] = Field(min_length=2, max_length=1000)
-    speed_m_s: Positive
+    path_m: list[Point] = Field(min_length=2, max_length=1000)
+    speed_m_s: Speed
 
     @field_validator("path_m")
     @classmethod
-    def _length(cls, v: list[Vec3]) -> list[Vec3]:
+    def _length(cls, v: list[Point]) -> list[Point]:
         if all(p == v[0] for p in v):
             raise ValueError("the path has zero length: every waypoint is the same point")
         return v
@@ -201,8 +276,8 @@ class ExtendAction(_Strict):
 
     kind: Literal["extend"] = "extend"
     component_id: ComponentId
-    to_length_m: Positive
-    speed_m_s: Positive
+    to_length_m: Length
+    speed_m_s: Speed
 
 
 class RotateAction(_Strict):
@@ -211,9 +286,9 @@ class RotateAction(_Strict):
     kind: Literal["rotate"] = "rotate"
     component_id: ComponentId
     axis: AxisName | Vec3
-    pivot_m: Vec3
+    pivot_m: Point
     angle_deg: Annotated[float, Field(allow_inf_nan=False, ge=-3600.0, le=3600.0)]
-    rate_deg_s: Positive
+    rate_deg_s: Annotated[float, Field(gt=0.0, le=MAX_RATE_DEG_S, allow_inf_nan=False)]
 
     _check_axis = field_validator("axis")(_nonzero)
 
@@ -229,7 +304,7 @@ class WaitAction(_Strict):
     """Let time pass."""
 
     kind: Literal["wait"] = "wait"
-    duration_s: Positive
+    duration_s: Annotated[float, Field(gt=0.0, le=MAX_DURATION_S, allow_inf_nan=False)]
 
 
 Action = Annotated[
@@ -267,3 +342,58 @@ class Plan(_Strict):
                 raise ValueError(f"component id '{c.id}' at index {i} repeats index {seen[c.id]}")
             seen[c.id] = i
         return v
+
+    @model_validator(mode="after")
+    def _joint_tree(self) -> Plan:
+        """The joints of the structure at t = 0 form a tree on the base body."""
+        errors: list[InitErrorDetails] = []
+
+        def fail(loc: tuple[str | int, ...], value: object, message: str) -> None:
+            errors.append(InitErrorDetails(type=PydanticCustomError("joint_error", message),
+                                           loc=loc, input=value))
+
+        comps = self.components
+        index = {c.id: i for i, c in enumerate(comps)}
+        jointed = {c.id for c in comps if c.joint is not None}
+        for i, c in enumerate(comps):
+            if c.joint is None:
+                continue
+            p = c.joint.parent
+            if c.id == "base":
+                fail(("components", i, "id"), c.id,
+                     "a component on a joint may not be called 'base' (the base body's name)")
+            elif p == c.id:
+                fail(("components", i, "joint", "parent"), p, "a component cannot be its own "
+                     "parent")
+            elif p != "base" and p not in index:
+                fail(("components", i, "joint", "parent"), p,
+                     f"unknown parent '{p}': not a component of the structure at t = 0 (use "
+                     "'base' for the base body)")
+        if not errors:
+            for i, c in enumerate(comps):
+                seen = [c.id]
+                cur = c
+                while cur.joint is not None and cur.joint.parent in jointed:
+                    nxt = cur.joint.parent
+                    if nxt in seen:
+                        path = " → ".join([*seen[seen.index(nxt):], nxt])
+                        fail(("components", i, "joint", "parent"), c.joint.parent if c.joint
+                             else None, f"the joints' parents form a cycle: {path}")
+                        break
+                    seen.append(nxt)
+                    cur = comps[index[nxt]]
+        if comps and len(jointed) == len(comps):
+            fail(("components",), None, "every component has a joint, so there is no base "
+                 "body: leave at least one component without a joint")
+        for si, st in enumerate(self.steps):
+            for ai, a in enumerate(st.actions):
+                if isinstance(a, AddAction) and a.component.joint is not None:
+                    if a.component.id == "base":
+                        fail(("steps", si, "actions", ai, "component", "id"), a.component.id,
+                             "a component on a joint may not be called 'base'")
+                    elif a.component.joint.parent == a.component.id:
+                        fail(("steps", si, "actions", ai, "component", "joint", "parent"),
+                             a.component.id, "a component cannot be its own parent")
+        if errors:
+            raise ValidationError.from_exception_data("Plan", errors)
+        return self

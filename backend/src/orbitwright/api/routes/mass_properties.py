@@ -17,8 +17,8 @@ from orbitwright.plan import convert
 router = APIRouter(prefix="/api/v1", tags=["mass properties"])
 
 
-def _v(x: np.ndarray) -> tuple[float, float, float]:
-    return (float(x[0]) + 0.0, float(x[1]) + 0.0, float(x[2]) + 0.0)
+def _v(x: np.ndarray) -> list[float]:
+    return [float(x[0]) + 0.0, float(x[1]) + 0.0, float(x[2]) + 0.0]
 
 
 @router.post("/mass-properties", response_model=MassPropertiesResponse)
@@ -37,8 +37,8 @@ def mass_properties(req: MassPropertiesRequest) -> MassPropertiesResponse:
     return MassPropertiesResponse(
         mass_kg=mp.mass_kg,
         cg_m=_v(mp.cg_m),
-        inertia_kg_m2=(_v(j[0]), _v(j[1]), _v(j[2])),
+        inertia_kg_m2=[_v(j[0]), _v(j[1]), _v(j[2])],
         principal_moments_kg_m2=_v(moments),
-        principal_axes=(_v(rows[0]), _v(rows[1]), _v(rows[2])),
+        principal_axes=[_v(rows[0]), _v(rows[1]), _v(rows[2])],
         principal_axis_offset_deg=_v(np.degrees(principal_axis_offset_rad(axes))),
     )

@@ -31,8 +31,8 @@ DAMPER_NOTE = (
 )
 
 
-def _vec(v: np.ndarray) -> tuple[float, float, float]:
-    return (float(v[0]) + 0.0, float(v[1]) + 0.0, float(v[2]) + 0.0)
+def _vec(v: np.ndarray) -> list[float]:
+    return [float(v[0]) + 0.0, float(v[1]) + 0.0, float(v[2]) + 0.0]
 
 
 @router.post("/stability", response_model=StabilityResponse)
@@ -99,21 +99,21 @@ def check_stability(req: StabilityRequest) -> StabilityResponse:
         on_boundary=on_boundary,
         natural_frequencies_rad_s=Frequencies(
             pitch=wp if math.isfinite(wp) else None,
-            roll_yaw=(float(wr[0]), float(wr[1])) if np.all(np.isfinite(wr)) else None,
+            roll_yaw=[float(wr[0]), float(wr[1])] if np.all(np.isfinite(wr)) else None,
         ),
         rate_limits_deg_s=RateLimits(roll=float(lim[0]), pitch=float(lim[1]), yaw=float(lim[2])),
         orbit_rate_rad_s=orbit.rate_rad_s,
         orbit_period_s=orbit.period_s,
         principal_moments_kg_m2=_vec(a.principal_moments_kg_m2[0]),
-        principal_axes=(_vec(axes[0]), _vec(axes[1]), _vec(axes[2])),
+        principal_axes=[_vec(axes[0]), _vec(axes[1]), _vec(axes[2])],
         principal_axis_offset_deg=_vec(np.degrees(a.principal_axis_offset_rad[0])),
         notes=notes,
         initial_attitude=check,
     )
 
 
-def _points(arr: np.ndarray) -> list[tuple[float, float]]:
-    return [(float(x), float(y)) for x, y in arr]
+def _points(arr: np.ndarray) -> list[list[float]]:
+    return [[float(x), float(y)] for x, y in arr]
 
 
 @router.get("/stability-map", response_model=StabilityMapResponse)
@@ -125,7 +125,7 @@ def stability_map(
     return StabilityMapResponse(
         x_axis="k_roll",
         y_axis="k_yaw",
-        limits=(-1.0, 1.0),
+        limits=[-1.0, 1.0],
         boundaries=[
             MapCurve(name="pitch", label="pitch: k_yaw = k_roll (Ix = Iz)",
                      points=_points(m.pitch_boundary)),

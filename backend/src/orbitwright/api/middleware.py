@@ -1,0 +1,194 @@
+"""ASGI middleware: one JSON log line per request, the optional bearer token, the body cap.
+
+Plain ASGI (no ``BaseHTTPMiddleware``), in this order from the outside in::
+
+    access log → body cap → CORS (only when origins are configured) → bearer token → app
+
+so that every answer is logged, an oversized body is refused before anything reads it, a
+CORS preflight is answered without a token, and a 401 still carries the CORS headers.
+"""
+
+from __future__ import annotations
+
+import hmac
+import json
+import logging
+import sys
+import time
+from typing import Any
+
+from fastapi import FastAPI
+from starlette.middleware.cors import CORSMiddleware
+from starlette.responses import JSONResponse
+from starlette.types import ASGIApp, Message, Receive, Scope, Send
+
+from orbitwright.core.config import Settings
+
+access_log = logging.getLogger("orbitwright.access")
+PUBLIC_PATHS = frozenset({"/api/health"})
+"""Paths that answer without the bearer token."""
+
+
+class JsonFormatter(logging.Formatter):
+    """A log record as one JSON object per line (its ``extra`` fields included)."""
+
+    _plain = frozenset(vars(logging.LogRecord("", 0, "", 0, "", None, None)))
+
+    def format(self, record: logging.LogRecord) -> str:
+        out: dict[str, Any] = {
+            "ts": time.strftime("%Y-%m-%dT%H:%M:%S", time.gmtime(record.created))
+            + f".{int(record.msecs):03d}Z",
+            "level": record.levelname.lower(),
+            "logger": record.name,
+            "msg": record.getMessage(),
+        }
+        out.update({k: v for k, v in vars(record).items()
+                    if k not in self._plain and k not in ("message", "asctime")})
+        if record.exc_info:  # for the operator's log only: answers never carry it
+            out["error"] = repr(record.exc_info[1])
+            out["traceback"] = self.formatException(record.exc_info)
+        return json.dumps(out, default=str)
+
+
+def configure_logging(level: str) -> None:
+    """JSON lines on stderr for the ``orbitwright`` loggers; our access line replaces uvicorn's."""
+    root = logging.getLogger("orbitwright")
+    if not any(getattr(h, "orbitwright", False) for h in root.handlers):
+        handler = logging.StreamHandler(sys.stderr)
+        handler.setFormatter(JsonFormatter())
+        handler.orbitwright = True  # type: ignore[attr-defined]
+        root.addHandler(handler)
+        root.propagate = False
+    root.setLevel(level.upper())
+    logging.getLogger("uvicorn.access").disabled = True
+
+
+class AccessLog:
+    """One line per request: method, path, status, duration."""
+
+    def __init__(self, app: ASGIApp):
+        self.app = app
+
+    async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
+        if scope["type"] != "http":
+            await self.app(scope, receive, send)
+            return
+        t0 = time.perf_counter()
+        status = 500
+
+        async def send_status(message: Message) -> None:
+            nonlocal status
+            if message["type"] == "http.response.start":
+                status = int(message["status"])
+            await send(message)
+
+        try:
+            await self.app(scope, receive, send_status)
+        finally:
+            access_log.info("request", extra={
+                "method": scope["method"], "path": scope["path"], "status": status,
+                "ms": round((time.perf_counter() - t0) * 1e3, 3),
+            })
+
+
+class BodyLimit:
+    """Refuse request bodies above ``limit`` bytes with a 413, by Content-Length when the
+    client sends one, else by counting the chunks (buffered, so the app sees whole bodies)."""
+
+    def __init__(self, app: ASGIApp, limit: int):
+        self.app = app
+        self.limit = limit
+
+    def _too_large(self, size: int | None) -> JSONResponse:
+        what = "request body" if size is None else f"request body of {size} bytes"
+        return JSONResponse(
+            {"detail": f"{what} is above the limit of {self.limit} bytes "
+                       "(ORBITWRIGHT_MAX_BODY_BYTES)"}, status_code=413)
+
+    async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
+        if scope["type"] != "http":
+            await self.app(scope, receive, send)
+            return
+        headers = dict(scope["headers"])
+        length = headers.get(b"content-length")
+        if length is not None:
+            try:
+                size = int(length)
+            except ValueError:
+                await JSONResponse({"detail": "invalid Content-Length"}, 400)(scope, receive,
+                                                                               send)
+                return
+            if size > self.limit:
+                await self._too_large(size)(scope, receive, send)
+                return
+            await self.app(scope, receive, send)
+            return
+        if b"chunked" not in headers.get(b"transfer-encoding", b""):
+            await self.app(scope, receive, send)
+            return
+        chunks: list[bytes] = []
+        total = 0
+        while True:
+            message = await receive()
+            if message["type"] != "http.request":  # the client went away
+                return
+            body = message.get("body", b"")
+            total += len(body)
+            if total > self.limit:
+                await self._too_large(None)(scope, receive, send)
+                return
+            chunks.append(body)
+            if not message.get("more_body", False):
+                break
+        replayed = False
+
+        async def replay() -> Message:
+            nonlocal replayed
+            if not replayed:
+                replayed = True
+                return {"type": "http.request", "body": b"".join(chunks), "more_body": False}
+            return await receive()
+
+        await self.app(scope, replay, send)
+
+
+class BearerToken:
+    """When a token is configured, every request but :data:`PUBLIC_PATHS` must carry
+    ``Authorization: Bearer <token>`` (compared in constant time)."""
+
+    def __init__(self, app: ASGIApp, token: str):
+        self.app = app
+        self.expected = f"Bearer {token}".encode()
+
+    async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
+        if scope["type"] not in ("http", "websocket") or scope["path"] in PUBLIC_PATHS:
+            await self.app(scope, receive, send)
+            return
+        given = dict(scope["headers"]).get(b"authorization", b"")
+        if hmac.compare_digest(given, self.expected):
+            await self.app(scope, receive, send)
+            return
+        if scope["type"] == "websocket":
+            await send({"type": "websocket.close", "code": 1008})
+            return
+        reason = "missing" if not given else "invalid"
+        await JSONResponse(
+            {"detail": f"{reason} bearer token: send 'Authorization: Bearer <token>' "
+                       "(ORBITWRIGHT_TOKEN)"},
+            status_code=401, headers={"WWW-Authenticate": "Bearer"},
+        )(scope, receive, send)
+
+
+def install(app: FastAPI, settings: Settings) -> None:
+    """Add the middleware to ``app`` (the last added runs first)."""
+    if settings.token is not None:
+        app.add_middleware(BearerToken, token=settings.token.get_secret_value())
+    if settings.cors_origins:
+        app.add_middleware(
+            CORSMiddleware, allow_origins=settings.cors_origins,
+            allow_methods=["GET", "POST", "PUT", "DELETE"],
+            allow_headers=["Authorization", "Content-Type", "If-Match"],
+            expose_headers=["ETag", "Location"],
+        )
+    app.add_middleware(BodyLimit, limit=settings.max_body_bytes)
+    app.add_middleware(AccessLog)

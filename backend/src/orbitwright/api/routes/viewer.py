@@ -1,0 +1,239 @@
+"""The viser 3D view: where its server listens, and one view per browser tab.
+
+The hub (:class:`orbitwright.viewer.hub.ViewerHub`) is a lifespan dependency: it starts with
+the application (its viser server on ``ORBITWRIGHT_VISER_PORT``, default 8080, or the next free
+port) and stops with it. Settings: ``ORBITWRIGHT_VISER_HOST`` (default 127.0.0.1: the address
+viser binds, reachable by the browser), ``ORBITWRIGHT_VISER_PORT``,
+``ORBITWRIGHT_VIEW_IDLE_S`` (a view with no client and no request for that long is closed).
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from collections.abc import Iterator
+from typing import Annotated
+
+from fastapi import APIRouter, Depends, HTTPException, Response
+from pydantic import BaseModel, ConfigDict, Field
+
+from orbitwright.api.errors import PlanError, sequence_error
+from orbitwright.physics.construction import SequenceError
+from orbitwright.plan.schema import Finite, Plan
+from orbitwright.viewer.geometry import AttitudeHistory, Instant
+from orbitwright.viewer.hub import DEFAULT_IDLE_S, DEFAULT_PORT, TooManyViews, View, ViewerHub
+
+router = APIRouter(prefix="/api/v1/viewer", tags=["3D view"])
+
+
+def viewer_hub() -> Iterator[ViewerHub]:
+    """The viser servers, started with the application and stopped with it."""
+    hub = ViewerHub(
+        host=os.environ.get("ORBITWRIGHT_VISER_HOST", "127.0.0.1"),
+        port=int(os.environ.get("ORBITWRIGHT_VISER_PORT", str(DEFAULT_PORT))),
+        idle_s=float(os.environ.get("ORBITWRIGHT_VIEW_IDLE_S", str(DEFAULT_IDLE_S))),
+    )
+    try:
+        yield hub
+    finally:
+        hub.close()
+
+
+HubDep = Annotated[ViewerHub, Depends(viewer_hub, scope="lifespan")]
+
+
+# -- schemas ---------------------------------------------------------------------------------
+
+
+class _In(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+
+class ViewerInfo(BaseModel):
+    host: str = Field(description="Address the viser servers bind.")
+    requested_port: int
+    port: int = Field(description="Port the home viser server really listens on (viser moves "
+                      "to the next free port when the requested one is taken).")
+    views: int
+    idle_timeout_s: float
+
+
+class AttitudeIn(_In):
+    """A simulated attitude history relative to LVLH (3-2-1, deg) at absolute plan times."""
+
+    t_s: list[Finite] = Field(min_length=1, max_length=1_000_000)
+    roll_deg: list[Finite]
+    pitch_deg: list[Finite]
+    yaw_deg: list[Finite]
+
+
+class ViewCreate(_In):
+    plan: Plan
+    samples_per_step: Annotated[int, Field(ge=2, le=1000)] = 50
+    step_index: int = Field(-1, ge=-1, description="-1: the structure at t = 0.")
+    tau_s: Annotated[float, Field(ge=0.0, allow_inf_nan=False)] = 0.0
+
+
+class ViewUpdate(_In):
+    """Any of: a new plan, a new instant, an attitude history (null clears it)."""
+
+    plan: Plan | None = None
+    samples_per_step: Annotated[int, Field(ge=2, le=1000)] | None = None
+    step_index: int | None = Field(None, ge=-1)
+    tau_s: Annotated[float, Field(ge=0.0, allow_inf_nan=False)] | None = None
+    attitude: AttitudeIn | None = None
+    clear_attitude: bool = False
+
+
+class ViewOut(BaseModel):
+    id: str
+    port: int = Field(description="Port of this view's viser server: open http://HOST:PORT/.")
+    clients: int = Field(description="Browser clients connected to this view's server.")
+    plan_name: str
+    step_index: int
+    step_name: str
+    tau_s: float | None
+    t_s: float | None
+    instants: int = Field(description="Sampled instants the view's slider steps through.")
+    parts: int
+    moving: int
+    k_roll: float | None = Field(description="null where undefined or not finite.")
+    k_pitch: float | None
+    k_yaw: float | None
+    region: str
+    attitude: bool = Field(description="Whether a simulated attitude history is shown.")
+
+
+OptVec3 = tuple[float | None, float | None, float | None]
+
+
+class SceneNode(BaseModel):
+    name: str
+    kind: str
+    state: str
+    position_m: OptVec3
+    points_m: tuple[OptVec3, OptVec3] | None
+
+
+class SceneOut(BaseModel):
+    view: ViewOut
+    cg_m: OptVec3
+    principal_axes: tuple[OptVec3, OptVec3, OptVec3] = Field(
+        description="Row k: principal axis k.")
+    nodes: list[SceneNode]
+
+
+def _f(x: float) -> float | None:
+    """A number for JSON: null when it is not finite (a structure at the float limits)."""
+    return float(x) if math.isfinite(x) else None
+
+
+def _v(v: tuple[float, float, float] | list[float]) -> OptVec3:
+    return (_f(v[0]), _f(v[1]), _f(v[2]))
+
+
+def _out(view: View) -> ViewOut:
+    snap = view.snapshot
+    geo = view.scene.geometry
+    assert geo is not None
+    return ViewOut(
+        id=view.id, port=view.port, clients=view.clients, plan_name=geo.plan.name,
+        step_index=snap.instant.step_index, step_name=snap.step_name,
+        tau_s=_f(snap.instant.tau_s), t_s=_f(snap.t_s), instants=len(geo.instants),
+        parts=sum(p.state != "ghost" for p in snap.parts),
+        moving=sum(p.state == "moving" for p in snap.parts), k_roll=_f(snap.k_roll),
+        k_pitch=_f(snap.k_pitch), k_yaw=_f(snap.k_yaw), region=snap.region,
+        attitude=view.attitude is not None,
+    )
+
+
+def _view(hub: ViewerHub, view_id: str) -> View:
+    try:
+        return hub.get(view_id)
+    except KeyError:
+        raise HTTPException(404, f"no 3D view '{view_id}' (closed when idle?); open a new one "
+                            "with POST /api/v1/viewer/views") from None
+
+
+def _attitude(a: AttitudeIn) -> AttitudeHistory:
+    try:
+        return AttitudeHistory.from_degrees(a.t_s, a.roll_deg, a.pitch_deg, a.yaw_deg)
+    except ValueError as exc:
+        raise PlanError(("body", "attitude"), str(exc)) from exc
+
+
+# -- routes ----------------------------------------------------------------------------------
+
+
+@router.get("", response_model=ViewerInfo)
+def viewer_info(hub: HubDep) -> ViewerInfo:
+    """Where the viser server started with the backend really listens."""
+    return ViewerInfo(host=hub.host, requested_port=hub.requested_port, port=hub.home_port,
+                      views=len(hub.views()), idle_timeout_s=hub.idle_s)
+
+
+@router.post("/views", response_model=ViewOut, status_code=201)
+def create_view(req: ViewCreate, hub: HubDep) -> ViewOut:
+    """Open a 3D view of a plan at an instant, on a viser server of its own."""
+    try:
+        view = hub.create(req.plan, req.samples_per_step, Instant(req.step_index, req.tau_s))
+    except SequenceError as exc:
+        raise sequence_error(exc, ("body", "plan")) from exc
+    except ValueError as exc:
+        raise PlanError(("body", "plan", "components"), str(exc)) from exc
+    except TooManyViews as exc:
+        raise HTTPException(429, str(exc), headers={"Retry-After": "30"}) from exc
+    return _out(view)
+
+
+@router.get("/views/{view_id}", response_model=ViewOut)
+def get_view(view_id: str, hub: HubDep) -> ViewOut:
+    """What a view shows now."""
+    return _out(_view(hub, view_id))
+
+
+@router.patch("/views/{view_id}", response_model=ViewOut)
+def update_view(view_id: str, req: ViewUpdate, hub: HubDep) -> ViewOut:
+    """Show another plan, instant or attitude history in a view."""
+    view = _view(hub, view_id)
+    current = view.snapshot.instant
+    instant = Instant(current.step_index if req.step_index is None else req.step_index,
+                      current.tau_s if req.tau_s is None else req.tau_s)
+    if req.clear_attitude:
+        view.set_attitude(None)
+    elif req.attitude is not None:
+        view.set_attitude(_attitude(req.attitude))
+    if req.plan is not None:
+        try:
+            view.set_plan(req.plan, req.samples_per_step or view.samples_per_step, instant)
+        except SequenceError as exc:
+            raise sequence_error(exc, ("body", "plan")) from exc
+        except ValueError as exc:
+            raise PlanError(("body", "plan", "components"), str(exc)) from exc
+    else:
+        view.show(instant)
+    return _out(view)
+
+
+@router.get("/views/{view_id}/scene", response_model=SceneOut)
+def view_scene(view_id: str, hub: HubDep) -> SceneOut:
+    """The nodes a view draws now (names and poses in structure coordinates)."""
+    view = _view(hub, view_id)
+    snap = view.snapshot
+    nodes = [SceneNode(name=n, kind=p.kind, state=p.state, position_m=_v(p.position_m),
+                       points_m=None if p.points is None else (_v(p.points[0]), _v(p.points[1])))
+             for n, p in sorted(view.scene.nodes().items())]
+    rows = [_v([float(x) for x in r]) for r in snap.principal_axes.T]
+    return SceneOut(view=_out(view), cg_m=_v(snap.cg_m),
+                    principal_axes=(rows[0], rows[1], rows[2]), nodes=nodes)
+
+
+@router.delete("/views/{view_id}", status_code=204)
+def close_view(view_id: str, hub: HubDep) -> Response:
+    """Close a view (its viser server stops)."""
+    _view(hub, view_id)
+    try:
+        hub.close_view(view_id)
+    except KeyError:
+        pass
+    return Response(status_code=204)

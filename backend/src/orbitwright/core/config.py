@@ -1,0 +1,95 @@
+"""Settings of the service, read from environment variables (pydantic-settings).
+
+Each field ``f`` is read from ``ORBITWRIGHT_F`` (``DATABASE_URL`` has no prefix);
+:data:`ENVIRONMENT_VARIABLES` names them all and README.md lists each one with its default.
+``Settings()`` reads the environment; tests build ``Settings(data_dir=..., token=...)``.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated, Literal
+
+from pydantic import Field, SecretStr, field_validator
+from pydantic_settings import BaseSettings, NoDecode, SettingsConfigDict
+
+DEFAULT_MAX_BODY_BYTES = 8 * 1024 * 1024
+
+
+class Settings(BaseSettings):
+    """The service's configuration: defaults that let no one in where they don't belong."""
+
+    model_config = SettingsConfigDict(env_prefix="ORBITWRIGHT_", populate_by_name=True,
+                                      extra="ignore", validate_default=True)
+
+    host: str = Field("127.0.0.1",
+                      description="Address the API binds to (loopback unless told otherwise).")
+    port: int = Field(8000, ge=1, le=65535, description="TCP port of the API.")
+    workers: int = Field(2, ge=1, le=64, description="Simulation worker processes.")
+    max_queued_jobs: int = Field(8, ge=0, le=10_000,
+                                 description="Simulation jobs that may wait beyond the running "
+                                 "ones; past that a submission gets a 429.")
+    viser_host: str = Field("127.0.0.1", description="Address the viser 3D viewer binds to.")
+    viser_port: int = Field(8080, ge=1, le=65535,
+                            description="Port of the viser 3D viewer (or the next free one).")
+    view_idle_s: float = Field(300.0, gt=0, description="A 3D view with no client and no "
+                               "request for this long is closed, s.")
+    data_dir: Path = Field(Path("data"), description="Directory of the embedded SQLite store.")
+    database_url: str | None = Field(
+        None, validation_alias="DATABASE_URL",
+        description="SQLAlchemy URL of the plan store; unset: SQLite in the data directory. "
+        "postgresql://user:pass@host/db selects PostgreSQL (driver psycopg 3).",
+    )
+    token: SecretStr | None = Field(
+        None, description="When set, every request but GET /api/health must carry "
+        "'Authorization: Bearer <token>'.",
+    )
+    cors_origins: Annotated[list[str], NoDecode] = Field(
+        default_factory=list,
+        description="Comma-separated origins allowed by CORS; empty: CORS closed.",
+    )
+    max_body_bytes: int = Field(DEFAULT_MAX_BODY_BYTES, ge=1024,
+                                description="Largest request body accepted; larger: 413.")
+    log_level: Literal["debug", "info", "warning", "error"] = Field(
+        "info", description="Level of the service's JSON log lines (one per request at info).",
+    )
+
+    @field_validator("cors_origins", mode="before")
+    @classmethod
+    def _split(cls, v: object) -> object:
+        if isinstance(v, str):
+            return [o.strip() for o in v.split(",") if o.strip()]
+        return v
+
+    @field_validator("token", "database_url", mode="before")
+    @classmethod
+    def _blank_is_unset(cls, v: object) -> object:
+        return None if isinstance(v, str) and not v.strip() else v
+
+    def store_url(self) -> str:
+        """The SQLAlchemy URL of the plan store (SQLite in ``data_dir`` by default)."""
+        if self.database_url is None:
+            return f"sqlite:///{(self.data_dir / 'orbitwright.db').resolve()}"
+        url = self.database_url
+        for prefix in ("postgres://", "postgresql://"):
+            if url.startswith(prefix):
+                return "postgresql+psycopg://" + url[len(prefix):]
+        return url
+
+
+ENVIRONMENT_VARIABLES: dict[str, str] = {
+    "ORBITWRIGHT_HOST": "host",
+    "ORBITWRIGHT_PORT": "port",
+    "ORBITWRIGHT_WORKERS": "workers",
+    "ORBITWRIGHT_MAX_QUEUED_JOBS": "max_queued_jobs",
+    "ORBITWRIGHT_VISER_HOST": "viser_host",
+    "ORBITWRIGHT_VISER_PORT": "viser_port",
+    "ORBITWRIGHT_VIEW_IDLE_S": "view_idle_s",
+    "ORBITWRIGHT_DATA_DIR": "data_dir",
+    "DATABASE_URL": "database_url",
+    "ORBITWRIGHT_TOKEN": "token",
+    "ORBITWRIGHT_CORS_ORIGINS": "cors_origins",
+    "ORBITWRIGHT_MAX_BODY_BYTES": "max_body_bytes",
+    "ORBITWRIGHT_LOG_LEVEL": "log_level",
+}
+"""Environment variable → settings field (README.md documents each; a test checks both)."""

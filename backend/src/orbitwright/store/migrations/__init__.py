@@ -1,0 +1,1 @@
+"""Alembic migrations of the plan store (applied at start-up by ``database.migrate``)."""

@@ -1,0 +1,463 @@
+// Plan editor: orbit, initial attitude, components at t = 0 and the construction sequence.
+//
+// Fields commit on "change" (Enter or leaving the field) and the plan is re-analysed at once;
+// the API's 422s come back located and are shown under the field they name. Steps and
+// actions are added, duplicated, deleted and reordered with buttons (keyboard) or by dragging
+// their handle.
+import type { App } from "../app";
+import { describePath, nearestShown } from "../errors";
+import {
+  ACTION_FIELDS, ACTION_TITLES, COMMON_COMPONENT_FIELDS, SHAPE_FIELDS, formatAxis, formatPoints,
+  parseAxis, parseNumber, parsePoints, parseTensor, type FieldDef, type Parsed,
+} from "../fields";
+import { clear, fieldId, h } from "../dom";
+import { duration, num, percent } from "../format";
+import {
+  addAction, addComponent, addStep, componentIds, deleteAction, deleteComponent, deleteStep,
+  duplicateAction, duplicateComponent, duplicateStep, getIn, moveAction, moveComponent, moveStep,
+  remapIndex, setIn, transferAction,
+} from "../planops";
+import { timeline } from "../status";
+import type { Action, ActionKind, Component, Plan, Shape, Status } from "../types";
+
+const SHAPES: Shape[] = ["point", "rod", "box", "plate", "inertia"];
+const KINDS: ActionKind[] = ["add", "remove", "move", "extend", "rotate", "wait"];
+
+export class Editor {
+  private expanded = new Set<number>();
+  private componentsOpen = false;
+  private localErrors = new Map<string, string>();
+  private dragging: { type: "step" | "action" | "component"; step: number; index: number } | null = null;
+
+  constructor(private readonly root: HTMLElement, private readonly app: App) {
+    app.on((what) => {
+      if (what === "structure" || what === "source") this.render();
+      if (what === "plan") this.refreshHeads();
+      if (what === "analysis") this.showAnalysis();
+      if (what === "selection") this.showSelection(true);
+    });
+    this.render();
+  }
+
+  // -- edits --------------------------------------------------------------------------------
+
+  private commit(next: Plan, structural = false): void {
+    this.app.edit(next, structural);
+  }
+
+  private setField(path: string, value: unknown): void {
+    this.localErrors.delete(path);
+    this.commit(setIn(this.app.plan, path, value));
+  }
+
+  private structural(next: Plan): void {
+    this.commit(next, true);
+  }
+
+  // -- rendering ----------------------------------------------------------------------------
+
+  render(): void {
+    const focused = document.activeElement?.id ?? null;
+    const scroll = this.root.scrollTop;
+    clear(this.root);
+    const plan = this.app.plan;
+    this.root.append(
+      h("div", { class: "error-summary", id: "error-summary", role: "alert", hidden: true }),
+      this.planSection(plan),
+      this.componentsSection(plan),
+      this.stepsSection(plan),
+      h("datalist", { id: "component-ids" }, ...componentIds(plan).map((id) => h("option", { value: id }))),
+    );
+    this.showAnalysis();
+    this.showSelection(false);
+    this.root.scrollTop = scroll;
+    if (focused) document.getElementById(focused)?.focus();
+  }
+
+  private planSection(plan: Plan): HTMLElement {
+    return h("section", { class: "card", "aria-labelledby": "plan-h" },
+      h("h2", { id: "plan-h" }, "Plan"),
+      h("div", { class: "grid2" },
+        this.field("name", { key: "name", label: "name", type: "text" }, plan.name),
+        this.field("orbit.altitude_km", { key: "altitude_km", label: "orbit altitude", type: "number", unit: "km" }, plan.orbit.altitude_km),
+        this.field("orbit.inclination_deg", { key: "inclination_deg", label: "inclination", type: "number", unit: "deg" }, plan.orbit.inclination_deg ?? 0),
+      ),
+      this.field("description", { key: "description", label: "description (assumptions)", type: "text" }, plan.description ?? "", true),
+      h("fieldset", { class: "attitude" },
+        h("legend", {}, "Initial attitude relative to LVLH (3-2-1)"),
+        this.field("initial_attitude.angles_deg", { key: "angles_deg", label: "angles", type: "vec3", unit: "deg", axes: ["roll", "pitch", "yaw"] }, plan.initial_attitude?.angles_deg ?? [0, 0, 0]),
+        this.field("initial_attitude.rates_deg_s", { key: "rates_deg_s", label: "rates (body axes)", type: "vec3", unit: "deg/s", axes: ["x", "y", "z"] }, plan.initial_attitude?.rates_deg_s ?? [0, 0, 0]),
+      ),
+    );
+  }
+
+  private componentsSection(plan: Plan): HTMLElement {
+    const shapeSel = h("select", { id: "new-component-shape", "aria-label": "shape of the new component" },
+      ...SHAPES.map((s) => h("option", { value: s }, s)));
+    const list = h("ol", { class: "components" },
+      ...plan.components.map((c, i) => this.componentCard(c, i, plan.components.length)));
+    const details = h("details", { class: "card", id: "components", open: this.componentsOpen },
+      h("summary", {}, h("h2", { class: "inline" }, `Structure at t = 0 · ${plan.components.length} components`)),
+      list,
+      h("div", { class: "row" }, shapeSel,
+        h("button", { type: "button", onclick: () => this.structural(addComponent(this.app.plan, shapeSel.value as Shape)) }, "Add component")),
+    );
+    details.addEventListener("toggle", () => { this.componentsOpen = details.open; });
+    return details;
+  }
+
+  private componentCard(c: Component, i: number, n: number): HTMLElement {
+    const base = `components.${i}`;
+    const card = h("li", { class: "item", dataset: { kind: "component", index: String(i) } },
+      h("div", { class: "item-head" },
+        this.handle("component", -1, i, `component ${c.id}`),
+        h("span", { class: "tag" }, c.shape),
+        h("strong", {}, c.id),
+        this.buttons(
+          () => this.structural(moveComponent(this.app.plan, i, i - 1)), i > 0,
+          () => this.structural(moveComponent(this.app.plan, i, i + 1)), i < n - 1,
+          () => this.structural(duplicateComponent(this.app.plan, i)),
+          () => this.structural(deleteComponent(this.app.plan, i)), `component ${c.id}`),
+      ),
+      this.componentFields(c, base),
+    );
+    this.dropTarget(card, "component", -1, i);
+    return card;
+  }
+
+  private componentFields(c: Component, base: string): HTMLElement {
+    const defs = [...COMMON_COMPONENT_FIELDS, ...SHAPE_FIELDS[c.shape]];
+    return h("div", { class: "fields" },
+      ...defs.map((d) => this.field(`${base}.${d.key}`, d, (c as unknown as Record<string, unknown>)[d.key])));
+  }
+
+  private stepsSection(plan: Plan): HTMLElement {
+    return h("section", { class: "card", "aria-labelledby": "steps-h" },
+      h("h2", { id: "steps-h" }, `Construction sequence · ${plan.steps.length} steps`),
+      h("ol", { class: "steps", id: "steps" }, ...plan.steps.map((_, k) => this.stepCard(plan, k))),
+      h("button", { type: "button", id: "add-step", onclick: () => {
+        const at = this.app.plan.steps.length;
+        this.expanded.add(at);
+        this.structural(addStep(this.app.plan));
+        this.app.select(at);
+      } }, "Add step"),
+    );
+  }
+
+  private stepCard(plan: Plan, k: number): HTMLElement {
+    const step = plan.steps[k];
+    const open = this.expanded.has(k);
+    const n = plan.steps.length;
+    const toggle = h("button", {
+      type: "button", class: "expand", "aria-expanded": String(open), "aria-controls": `step-body-${k}`,
+      "aria-label": `${open ? "collapse" : "expand"} step ${k}`,
+      onclick: () => {
+        if (this.expanded.has(k)) this.expanded.delete(k); else this.expanded.add(k);
+        this.replaceStep(k);
+      },
+    }, open ? "▾" : "▸");
+    const title = h("button", {
+      type: "button", class: "step-title", "aria-label": `select step ${k}: ${step.name}`,
+      onclick: () => this.app.select(k),
+    }, h("span", { class: "step-line" }, h("span", { class: "step-no" }, String(k)), " ", h("span", { class: "step-name" }, step.name)),
+    h("span", { class: "step-info", dataset: { stepInfo: String(k) } }));
+    const card = h("li", { class: "step", id: `step-${k}`, dataset: { index: String(k) } },
+      h("div", { class: "item-head" },
+        this.handle("step", k, k, `step ${k}`),
+        toggle,
+        h("span", { class: "chip", dataset: { stepChip: String(k) } }),
+        title,
+        this.buttons(
+          () => { this.remapExpanded(k, k - 1); this.structural(moveStep(this.app.plan, k, k - 1)); this.followMove(k, k - 1); }, k > 0,
+          () => { this.remapExpanded(k, k + 1); this.structural(moveStep(this.app.plan, k, k + 1)); this.followMove(k, k + 1); }, k < n - 1,
+          () => { this.structural(duplicateStep(this.app.plan, k)); },
+          () => { this.expanded.delete(k); this.structural(deleteStep(this.app.plan, k)); }, `step ${k}`),
+      ),
+      open ? this.stepBody(step.name, step.actions, k) : null,
+    );
+    this.dropTarget(card, "step", k, k);
+    return card;
+  }
+
+  private followMove(from: number, to: number): void {
+    const sel = this.app.selectedStep;
+    if (sel !== null) this.app.select(remapIndex(sel, from, to));
+    document.querySelector<HTMLElement>(`#step-${to} .step-title`)?.focus();
+  }
+
+  private remapExpanded(from: number, to: number): void {
+    this.expanded = new Set([...this.expanded].map((i) => remapIndex(i, from, to)));
+  }
+
+  private replaceStep(k: number): void {
+    const old = document.getElementById(`step-${k}`);
+    if (!old) return;
+    const fresh = this.stepCard(this.app.plan, k);
+    old.replaceWith(fresh);
+    this.showAnalysis();
+    this.showSelection(false);
+    fresh.querySelector<HTMLElement>(".expand")?.focus();
+  }
+
+  private stepBody(name: string, actions: Action[], k: number): HTMLElement {
+    const kindSel = h("select", { id: `new-action-kind-${k}`, "aria-label": `kind of the new action in step ${k}` },
+      ...KINDS.map((x) => h("option", { value: x }, ACTION_TITLES[x])));
+    return h("div", { class: "step-body", id: `step-body-${k}` },
+      this.field(`steps.${k}.name`, { key: "name", label: "step name", type: "text" }, name),
+      h("ol", { class: "actions" }, ...actions.map((a, i) => this.actionCard(a, k, i, actions.length))),
+      h("div", { class: "row" }, kindSel,
+        h("button", { type: "button", onclick: () => this.structural(addAction(this.app.plan, k, kindSel.value as ActionKind)) }, "Add action")),
+    );
+  }
+
+  private actionCard(a: Action, k: number, i: number, n: number): HTMLElement {
+    const base = `steps.${k}.actions.${i}`;
+    const what = a.kind === "add" ? `${a.component.shape} ${a.component.id}`
+      : "component_id" in a ? a.component_id : "";
+    const fields = a.kind === "add"
+      ? this.componentFields(a.component, `${base}.component`)
+      : h("div", { class: "fields" }, ...ACTION_FIELDS[a.kind].map((d) =>
+        this.field(`${base}.${d.key}`, d, (a as unknown as Record<string, unknown>)[d.key])));
+    const card = h("li", { class: "item action", dataset: { kind: "action", step: String(k), index: String(i) } },
+      h("div", { class: "item-head" },
+        this.handle("action", k, i, `action ${i} of step ${k}`),
+        h("span", { class: "tag" }, a.kind),
+        h("span", {}, what),
+        this.buttons(
+          () => this.structural(moveAction(this.app.plan, k, i, i - 1)), i > 0,
+          () => this.structural(moveAction(this.app.plan, k, i, i + 1)), i < n - 1,
+          () => this.structural(duplicateAction(this.app.plan, k, i)),
+          () => this.structural(deleteAction(this.app.plan, k, i)), `action ${i} of step ${k}`),
+      ),
+      fields,
+    );
+    this.dropTarget(card, "action", k, i);
+    return card;
+  }
+
+  private buttons(up: () => void, canUp: boolean, down: () => void, canDown: boolean,
+    dup: () => void, del: () => void, what: string): HTMLElement {
+    return h("span", { class: "buttons" },
+      h("button", { type: "button", class: "icon", title: "move up", "aria-label": `move ${what} up`, disabled: !canUp, onclick: up }, "↑"),
+      h("button", { type: "button", class: "icon", title: "move down", "aria-label": `move ${what} down`, disabled: !canDown, onclick: down }, "↓"),
+      h("button", { type: "button", class: "icon", title: "duplicate", "aria-label": `duplicate ${what}`, onclick: dup }, "copy"),
+      h("button", { type: "button", class: "icon danger", title: "delete", "aria-label": `delete ${what}`, onclick: del }, "✕"),
+    );
+  }
+
+  // -- drag and drop ------------------------------------------------------------------------
+
+  private handle(type: "step" | "action" | "component", step: number, index: number, what: string): HTMLElement {
+    const el = h("span", { class: "handle", draggable: "true", title: `drag to reorder ${what}`, "aria-hidden": "true" }, "⠿");
+    el.addEventListener("dragstart", (e) => {
+      this.dragging = { type, step, index };
+      e.dataTransfer?.setData("text/plain", `${type}:${step}:${index}`);
+      if (e.dataTransfer) e.dataTransfer.effectAllowed = "move";
+      const card = el.closest("li");
+      if (card && e.dataTransfer) e.dataTransfer.setDragImage(card, 10, 10);
+    });
+    el.addEventListener("dragend", () => { this.dragging = null; });
+    return el;
+  }
+
+  private dropTarget(card: HTMLElement, type: "step" | "action" | "component", step: number, index: number): void {
+    const accepts = () => {
+      const d = this.dragging;
+      if (!d) return false;
+      if (type === "step") return d.type === "step" || d.type === "action";
+      return d.type === type;
+    };
+    card.addEventListener("dragover", (e) => {
+      if (!accepts()) return;
+      e.preventDefault();
+      e.stopPropagation();
+      card.classList.add("drop");
+    });
+    card.addEventListener("dragleave", () => card.classList.remove("drop"));
+    card.addEventListener("drop", (e) => {
+      card.classList.remove("drop");
+      const d = this.dragging;
+      if (!d || !accepts()) return;
+      e.preventDefault();
+      e.stopPropagation();
+      this.dragging = null;
+      const plan = this.app.plan;
+      if (d.type === "step" && type === "step") {
+        if (d.index === index) return;
+        this.remapExpanded(d.index, index);
+        this.structural(moveStep(plan, d.index, index));
+        this.followMove(d.index, index);
+      } else if (d.type === "action" && type === "action") {
+        this.structural(transferAction(plan, d.step, d.index, step, index));
+      } else if (d.type === "action" && type === "step") {
+        this.structural(transferAction(plan, d.step, d.index, step, plan.steps[step].actions.length - (d.step === step ? 1 : 0)));
+      } else if (d.type === "component") {
+        this.structural(moveComponent(plan, d.index, index));
+      }
+    });
+  }
+
+  // -- fields -------------------------------------------------------------------------------
+
+  private field(path: string, d: FieldDef, value: unknown, wide = false): HTMLElement {
+    const id = fieldId(path);
+    const label = h("label", { for: id }, d.label, d.unit ? h("span", { class: "unit" }, ` (${d.unit})`) : null);
+    let control: HTMLElement;
+    const commit = (parsed: Parsed<unknown>, shownPath = path) => {
+      if (!parsed.ok) {
+        this.localErrors.set(shownPath, parsed.message);
+        this.showErrors();
+        return;
+      }
+      this.localErrors.delete(shownPath);
+      this.setField(path, parsed.value);
+    };
+    switch (d.type) {
+      case "number": {
+        const input = h("input", { id, type: "text", inputmode: "decimal", value: String(value ?? ""), dataset: { path }, "aria-describedby": `${id}-err` });
+        input.addEventListener("change", () => commit(parseNumber(input.value)));
+        control = input;
+        break;
+      }
+      case "text":
+      case "id": {
+        const input = wide && d.key === "description"
+          ? h("textarea", { id, rows: 2, dataset: { path }, "aria-describedby": `${id}-err` }, String(value ?? ""))
+          : h("input", { id, type: "text", value: String(value ?? ""), list: d.type === "id" ? "component-ids" : undefined, dataset: { path }, "aria-describedby": `${id}-err` });
+        input.addEventListener("change", () => {
+          const v = (input as HTMLInputElement).value;
+          if (d.optional && v === "") this.setField(path, undefined);
+          else this.setField(path, v);
+        });
+        control = input;
+        break;
+      }
+      case "vec3":
+      case "vec2": {
+        const n = d.type === "vec3" ? 3 : 2;
+        const vals = Array.isArray(value) ? (value as number[]) : new Array(n).fill(0);
+        control = h("span", { class: "vec", id, role: "group", "aria-label": `${d.label}${d.unit ? ` (${d.unit})` : ""}`, "aria-describedby": `${id}-err` },
+          ...Array.from({ length: n }, (_, j) => {
+            const sub = `${path}.${j}`;
+            const input = h("input", { id: fieldId(sub), type: "text", inputmode: "decimal", value: String(vals[j] ?? 0), "aria-label": `${d.label} ${d.axes?.[j] ?? j}${d.unit ? ` (${d.unit})` : ""}`, dataset: { path: sub }, placeholder: d.axes?.[j] });
+            input.addEventListener("change", () => {
+              const p = parseNumber(input.value);
+              if (!p.ok) { commit(p, path); return; }
+              const cur = getIn(this.app.plan, path);
+              const arr = Array.isArray(cur) ? (cur as number[]).slice() : new Array(n).fill(0);
+              arr[j] = p.value;
+              commit({ ok: true, value: arr }, path);
+            });
+            return h("span", { class: "vec-entry" }, h("span", { class: "axis", "aria-hidden": "true" }, d.axes?.[j] ?? ""), input);
+          }));
+        break;
+      }
+      case "axis": {
+        const input = h("input", { id, type: "text", value: formatAxis(value), dataset: { path }, title: d.hint, "aria-describedby": `${id}-err` });
+        input.addEventListener("change", () => commit(parseAxis(input.value)));
+        control = input;
+        break;
+      }
+      case "path":
+      case "tensor": {
+        const fmt = formatPoints(value);
+        const ta = h("textarea", { id, rows: Math.max(2, Math.min(6, fmt.split("\n").length)), dataset: { path }, title: d.hint, "aria-describedby": `${id}-err` }, fmt);
+        ta.addEventListener("change", () => commit(d.type === "path" ? parsePoints(ta.value) : parseTensor(ta.value)));
+        control = ta;
+        break;
+      }
+    }
+    return h("div", { class: `field${wide ? " wide" : ""}`, dataset: { field: path } },
+      label, control,
+      d.hint && d.type !== "axis" ? h("small", { class: "hint" }, d.hint) : null,
+      h("div", { class: "field-error", id: `${id}-err`, "aria-live": "polite" }));
+  }
+
+  /** After a field edit: the names shown in the step and component headers. */
+  private refreshHeads(): void {
+    const plan = this.app.plan;
+    plan.steps.forEach((st, k) => {
+      const el = document.querySelector(`#step-${k} .step-name`);
+      if (el && el.textContent !== st.name) {
+        el.textContent = st.name;
+        el.closest("button")?.setAttribute("aria-label", `select step ${k}: ${st.name}`);
+      }
+    });
+    plan.components.forEach((c, i) => {
+      const el = this.root.querySelector(`li[data-kind="component"][data-index="${i}"] .item-head strong`);
+      if (el && el.textContent !== c.id) el.textContent = c.id;
+    });
+  }
+
+  // -- analysis feedback --------------------------------------------------------------------
+
+  private showAnalysis(): void {
+    const a = this.app.analysis;
+    const stale = this.app.analysedPlan !== this.app.plan;
+    const statuses: Map<number, Status> = new Map();
+    if (a) for (const st of timeline(a).steps) statuses.set(st.index, st.status);
+    document.querySelectorAll<HTMLElement>("[data-step-chip]").forEach((el) => {
+      const k = Number(el.dataset.stepChip);
+      const s = statuses.get(k);
+      el.className = `chip ${s ?? "none"}${stale ? " stale" : ""}`;
+      el.textContent = s ? s.toUpperCase() : "…";
+      el.title = s ? `step ${k}: ${s}` : "not analysed";
+    });
+    document.querySelectorAll<HTMLElement>("[data-step-info]").forEach((el) => {
+      const k = Number(el.dataset.stepInfo);
+      const st = a?.steps[k];
+      el.textContent = st ? `${duration(st.duration_s)} · stable ${percent(st.share_stable)} · margin ${num(st.min_margin, 3)}` : "";
+    });
+    this.showErrors();
+  }
+
+  private showErrors(): void {
+    this.root.querySelectorAll(".field-error").forEach((el) => { el.textContent = ""; });
+    this.root.querySelectorAll("[aria-invalid]").forEach((el) => el.removeAttribute("aria-invalid"));
+    const all = new Map<string, string[]>();
+    for (const [p, msg] of this.localErrors) all.set(p, [msg]);
+    const fe = this.app.errors;
+    if (fe) for (const [p, msgs] of fe.byPath) all.set(p, [...(all.get(p) ?? []), ...msgs]);
+    // open the steps and components the errors are in, so their fields exist
+    let reopened = false;
+    for (const p of all.keys()) {
+      const m = /^steps\.(\d+)\.actions/.exec(p);
+      if (m && !this.expanded.has(Number(m[1]))) { this.expanded.add(Number(m[1])); reopened = true; }
+      if (p.startsWith("components.") && !this.componentsOpen) { this.componentsOpen = true; reopened = true; }
+    }
+    if (reopened) { this.render(); return; }
+    const summary = document.getElementById("error-summary");
+    const items: HTMLElement[] = [];
+    for (const [p, msgs] of all) {
+      const shown = nearestShown(p, (q) => document.getElementById(fieldId(q)) !== null);
+      const target = shown ? document.getElementById(fieldId(shown)) : null;
+      const err = shown ? document.getElementById(`${fieldId(shown)}-err`) : null;
+      if (err) err.textContent = msgs.join("; ");
+      target?.setAttribute("aria-invalid", "true");
+      target?.querySelectorAll("input").forEach((i) => i.setAttribute("aria-invalid", "true"));
+      items.push(h("li", {}, h("a", { href: `#${shown ? fieldId(shown) : "plan-h"}`, onclick: (e: Event) => {
+        e.preventDefault();
+        const el = shown ? document.getElementById(fieldId(shown)) : null;
+        const focusable = el?.matches("input,textarea,select") ? el : el?.querySelector<HTMLElement>("input,textarea");
+        focusable?.focus();
+        el?.scrollIntoView({ block: "center" });
+      } }, describePath(p)), `: ${msgs.join("; ")}`));
+    }
+    for (const msg of fe?.other ?? []) items.push(h("li", {}, msg));
+    if (summary) {
+      clear(summary);
+      summary.hidden = items.length === 0;
+      if (items.length) summary.append(h("strong", {}, `${items.length} problem${items.length > 1 ? "s" : ""} in the plan — the map and verdicts show the last valid plan`), h("ul", {}, ...items));
+    }
+  }
+
+  private showSelection(scroll: boolean): void {
+    const k = this.app.selectedStep;
+    this.root.querySelectorAll(".step.selected").forEach((el) => el.classList.remove("selected"));
+    if (k === null) return;
+    const card = document.getElementById(`step-${k}`);
+    if (!card) return;
+    card.classList.add("selected");
+    if (scroll) card.scrollIntoView({ block: "nearest" });
+  }
+}

@@ -1,0 +1,212 @@
+// Simulation: choose the model and the torques, run the plan as a job
+// (POST /api/v1/simulations), watch its progress, cancel it, and plot roll, pitch and yaw,
+// rates, the inertia history, the principal-axis offset and the torques against time in
+// orbits; export CSV (the API's) and PNG (each plot).
+import Plotly from "plotly.js-dist-min";
+import { ApiError, api } from "../api";
+import type { App } from "../app";
+import { clear, h } from "../dom";
+import { num } from "../format";
+import { seriesOf } from "../simseries";
+import type { SimulationDocument, SimulationJob } from "../types";
+import type { Viewer3D } from "./viewer3d";
+
+const TORQUES: [string, string][] = [["gravity_gradient", "gravity gradient"]];
+
+const PLOTS: [string, string, string][] = [
+  ["attitude", "Attitude relative to LVLH (3-2-1)", "deg"],
+  ["rates", "Body rate relative to LVLH", "deg/s"],
+  ["inertia", "Inertia about the system CG", "kg·m²"],
+  ["offset", "Principal-axis offset", "deg"],
+  ["torques", "External torques (body axes)", "N·m"],
+];
+
+export class SimulationView {
+  private job: SimulationJob | null = null;
+  private timer: number | null = null;
+  private readonly form: HTMLFormElement;
+  private readonly progress: HTMLProgressElement;
+  private readonly progressText: HTMLElement;
+  private readonly plots: HTMLElement;
+  private readonly exports: HTMLElement;
+  private readonly runButton: HTMLButtonElement;
+  private readonly cancelButton: HTMLButtonElement;
+  private readonly message: HTMLElement;
+
+  constructor(private readonly root: HTMLElement, private readonly app: App, private readonly viewer: Viewer3D) {
+    this.runButton = h("button", { type: "submit", id: "sim-run" }, "Run simulation");
+    this.cancelButton = h("button", { type: "button", id: "sim-cancel", disabled: true, onclick: () => void this.cancel() }, "Cancel");
+    this.form = h("form", { class: "sim-form", id: "sim-form" },
+      h("div", { class: "field" }, h("label", { for: "sim-model" }, "model"),
+        h("select", { id: "sim-model" },
+          h("option", { value: "kinematic" }, "kinematic: the steps drive I(t) and h(t)"),
+          h("option", { value: "rigid" }, "rigid: the structure as at t = 0"))),
+      h("fieldset", {}, h("legend", {}, "torques (none: torque-free)"),
+        ...TORQUES.map(([k, label]) => h("label", { class: "check" },
+          h("input", { type: "checkbox", name: "torque", value: k, checked: true, id: `sim-torque-${k}` }), ` ${label}`))),
+      h("div", { class: "field" }, h("label", { for: "sim-t-end" }, "end time ", h("span", { class: "unit" }, "(h; empty: end of the plan + 2 orbits)")),
+        h("input", { id: "sim-t-end", type: "text", inputmode: "decimal" })),
+      h("div", { class: "field" }, h("label", { for: "sim-sample" }, "output spacing ", h("span", { class: "unit" }, "(s; empty: 1/100 orbit)")),
+        h("input", { id: "sim-sample", type: "text", inputmode: "decimal" })),
+      h("div", { class: "row" }, this.runButton, this.cancelButton),
+    );
+    this.form.addEventListener("submit", (e) => { e.preventDefault(); void this.run(); });
+    this.progress = h("progress", { id: "sim-progress", max: "1", value: "0", "aria-label": "simulation progress" });
+    this.progressText = h("span", { id: "sim-progress-text", "aria-live": "polite" });
+    this.message = h("div", { class: "field-error", id: "sim-message", role: "status" });
+    this.exports = h("div", { class: "row", id: "sim-exports" });
+    this.plots = h("div", { class: "sim-plots", id: "sim-plots" });
+    root.append(h("div", { class: "panel-head" }, h("h2", {}, "Simulation")), this.form,
+      h("div", { class: "row" }, this.progress, this.progressText), this.message, this.exports, this.plots);
+    app.on((what) => { if (what === "tab" && app.tab === "simulation") this.resize(); });
+    void this.probe();
+  }
+
+  /** Disable the view when the backend has no simulation service. */
+  private async probe(): Promise<void> {
+    try {
+      const spec = await api.openapi();
+      if (!spec.paths["/api/v1/simulations"]) this.disable();
+    } catch {
+      this.disable();
+    }
+  }
+
+  private disable(): void {
+    this.form.querySelectorAll("input,select,button").forEach((el) => el.setAttribute("disabled", ""));
+    this.message.textContent = "simulation service not available";
+    this.root.dataset.available = "false";
+  }
+
+  private options(): { ok: true; value: Record<string, unknown> } | { ok: false; message: string } {
+    const model = (document.getElementById("sim-model") as HTMLSelectElement).value;
+    const torques = [...this.form.querySelectorAll<HTMLInputElement>("input[name=torque]:checked")].map((i) => i.value);
+    const tEnd = (document.getElementById("sim-t-end") as HTMLInputElement).value.trim();
+    const sample = (document.getElementById("sim-sample") as HTMLInputElement).value.trim();
+    const out: Record<string, unknown> = { model, torques };
+    if (tEnd) {
+      const v = Number(tEnd);
+      if (!(v > 0)) return { ok: false, message: "end time: a positive number of hours" };
+      out.t_end_s = v * 3600;
+    }
+    if (sample) {
+      const v = Number(sample);
+      if (!(v > 0)) return { ok: false, message: "output spacing: a positive number of seconds" };
+      out.sample_s = v;
+    }
+    return { ok: true, value: out };
+  }
+
+  async run(): Promise<void> {
+    const opts = this.options();
+    if (!opts.ok) { this.message.textContent = opts.message; return; }
+    this.message.textContent = "";
+    this.stopPolling();
+    this.progress.value = 0;
+    this.progressText.textContent = "queued…";
+    this.runButton.disabled = true;
+    this.cancelButton.disabled = false;
+    try {
+      this.job = await api.submitSimulation(this.app.plan, opts.value as never);
+      this.timer = window.setInterval(() => void this.poll(), 250);
+    } catch (e) {
+      this.finish();
+      this.message.textContent = e instanceof ApiError ? e.message : String(e);
+    }
+  }
+
+  private async poll(): Promise<void> {
+    if (!this.job) return;
+    let job: SimulationJob;
+    try {
+      job = await api.simulation(this.job.id);
+    } catch (e) {
+      this.finish();
+      this.message.textContent = e instanceof Error ? e.message : String(e);
+      return;
+    }
+    this.job = job;
+    // a finished job is complete whatever its last progress report said
+    const progress = job.status === "done" ? 1 : job.progress;
+    this.progress.value = progress;
+    this.progressText.textContent = `${job.status} · ${Math.round(100 * progress)} %`;
+    this.root.dataset.status = job.status;
+    if (job.status === "done" && job.result) {
+      this.finish();
+      this.draw(job.id, job.result);
+    } else if (job.status === "failed" || job.status === "cancelled") {
+      this.finish();
+      if (job.error) this.message.textContent = job.error;
+    }
+  }
+
+  /** Ask the service to stop the job; polling goes on until the job says it has stopped. */
+  async cancel(): Promise<void> {
+    if (!this.job) return;
+    this.cancelButton.disabled = true;
+    this.progressText.textContent = "cancelling…";
+    try {
+      const job = await api.cancelSimulation(this.job.id);
+      if (job.status === "cancelled" || job.status === "done" || job.status === "failed") {
+        this.root.dataset.status = job.status;
+        this.progressText.textContent = job.status;
+        this.finish();
+      }
+    } catch (e) {
+      this.message.textContent = e instanceof Error ? e.message : String(e);
+      this.finish();
+    }
+  }
+
+  private stopPolling(): void {
+    if (this.timer !== null) window.clearInterval(this.timer);
+    this.timer = null;
+  }
+
+  private finish(): void {
+    this.stopPolling();
+    this.runButton.disabled = false;
+    this.cancelButton.disabled = true;
+  }
+
+  private resize(): void {
+    this.plots.querySelectorAll<HTMLElement>(".plot").forEach((el) => Plotly.Plots.resize(el));
+  }
+
+  private draw(jobId: string, doc: SimulationDocument): void {
+    clear(this.plots);
+    clear(this.exports);
+    const r = doc.result;
+    const series = seriesOf(r);
+    const x = r.t_orbits;
+    // step boundaries as vertical lines
+    const shapes: Partial<Plotly.Shape>[] = [];
+    for (let i = 1; i < r.step_index.length; i++) {
+      if (r.step_index[i] !== r.step_index[i - 1]) {
+        shapes.push({ type: "line", xref: "x", yref: "paper", x0: x[i], x1: x[i], y0: 0, y1: 1, line: { color: "#bbb", width: 1, dash: "dot" } });
+      }
+    }
+    this.exports.append(
+      h("a", { class: "button", href: api.simulationCsvUrl(jobId), download: "simulation.csv", id: "sim-csv" }, "Export CSV"),
+      h("button", { type: "button", id: "sim-3d", onclick: () => void this.viewer.showAttitude(doc) }, "Show this attitude in the 3D view"),
+      h("span", { class: "note" }, `${doc.model}, ${doc.torques.join(", ") || "torque-free"} · ${doc.integrator.method} rtol ${num(doc.integrator.rtol)} · ${r.t_s.length} samples to ${num(doc.t_end_s / doc.orbit_period_s, 3)} orbits`),
+    );
+    for (const [key, title, unit] of PLOTS) {
+      const list = series[key];
+      if (!list.length) continue;
+      const el = h("div", { class: "plot sim-plot", id: `sim-plot-${key}`, role: "img", "aria-label": title });
+      const png = h("button", { type: "button", class: "small", "aria-label": `export ${title} as PNG`, onclick: () => void Plotly.downloadImage(el, { format: "png", filename: `simulation-${key}`, width: 1200, height: 500 }) }, "PNG");
+      this.plots.append(h("figure", {}, h("figcaption", {}, title, " ", png), el));
+      void Plotly.newPlot(el, list.map((s) => ({
+        x, y: s.y, type: "scatter", mode: "lines", name: s.name,
+        customdata: r.step_index as unknown as Plotly.Datum[],
+        hovertemplate: `${s.name} %{y:.5g} ${unit}<br>%{x:.3f} orbits · step %{customdata}<extra></extra>`,
+      })) as Plotly.Data[], {
+        margin: { l: 70, r: 10, t: 10, b: 40 }, height: 260,
+        xaxis: { title: { text: "time (orbits)" } }, yaxis: { title: { text: unit } },
+        shapes, legend: { orientation: "h", y: 1.15 },
+      }, { responsive: true, displaylogo: false, toImageButtonOptions: { format: "png", filename: `simulation-${key}`, scale: 2 } });
+    }
+    this.root.dataset.plots = String(this.plots.querySelectorAll(".plot").length);
+  }
+}

@@ -1,0 +1,120 @@
+// Verdicts of the API (every criterion it gives: status, value against limit, where it is
+// worst, why), the per-step summary, and the timeline strip of the whole sequence.
+import type { App } from "../app";
+import { clear, h } from "../dom";
+import { duration, num, percent, planTime } from "../format";
+import { timeline } from "../status";
+import { sampleAt } from "../trajectory";
+import type { Analysis, Status } from "../types";
+
+const LABEL: Record<Status, string> = { pass: "PASS", warn: "WARN", fail: "FAIL" };
+
+export function badge(s: Status): HTMLElement {
+  return h("span", { class: `badge ${s}` }, LABEL[s]);
+}
+
+export class TimelineStrip {
+  private byTime = false;
+  private readonly strip: HTMLElement;
+  private readonly caption: HTMLElement;
+
+  constructor(root: HTMLElement, private readonly app: App) {
+    this.strip = h("div", { class: "strip", id: "timeline", role: "list", "aria-label": "status of every step of the sequence" });
+    this.caption = h("span", { class: "strip-caption" });
+    const mode = h("button", { type: "button", id: "timeline-mode", "aria-pressed": "false", onclick: () => {
+      this.byTime = !this.byTime;
+      mode.setAttribute("aria-pressed", String(this.byTime));
+      mode.textContent = this.byTime ? "One cell per step" : "Widths by time";
+      this.draw();
+    } }, "Widths by time");
+    root.append(h("div", { class: "strip-head" }, h("h2", { class: "inline" }, "Timeline"), this.caption, mode), this.strip);
+    app.on((what) => { if (what === "analysis" || what === "selection") this.draw(); });
+  }
+
+  draw(): void {
+    clear(this.strip);
+    const a = this.app.analysis;
+    if (!a) { this.caption.textContent = "analysing…"; return; }
+    const tl = timeline(a);
+    const counts = { pass: 0, warn: 0, fail: 0 };
+    for (const st of tl.steps) if (st.index >= 0) counts[st.status]++;
+    this.caption.textContent = `${a.steps.length} steps · ${counts.fail} fail · ${counts.warn} warn · ${counts.pass} pass · stable ${percent(a.share_stable)} of the time`;
+    const total = Math.max(a.t_end_s, 1e-9);
+    for (const st of tl.steps) {
+      if (st.index < 0) continue;
+      const summary = a.steps[st.index];
+      const grow = this.byTime ? Math.max(summary.duration_s / total, 0.004) : 1;
+      const cell = h("button", {
+        type: "button", role: "listitem", class: `cell ${st.status}${this.app.selectedStep === st.index ? " selected" : ""}`,
+        style: `flex-grow: ${grow}`, dataset: { step: String(st.index), status: st.status },
+        title: `step ${st.index}: ${summary.name} — ${st.status}, ${duration(summary.duration_s)}, min margin ${num(summary.min_margin, 3)}`,
+        "aria-label": `step ${st.index} ${summary.name}: ${st.status}`,
+        onclick: () => this.app.select(st.index),
+      });
+      const n = st.last - st.first + 1;
+      for (const r of st.runs) {
+        cell.append(h("span", { class: `run ${r.status}`, style: `flex-grow: ${(r.to - r.from + 1) / n}` }));
+      }
+      cell.append(h("span", { class: "cell-no" }, String(st.index)));
+      this.strip.append(cell);
+    }
+  }
+}
+
+export class VerdictsView {
+  private readonly body: HTMLElement;
+
+  constructor(root: HTMLElement, private readonly app: App) {
+    this.body = h("div", { id: "verdicts", "aria-live": "polite" });
+    root.append(h("h2", {}, "Verdicts"), this.body);
+    app.on((what) => { if (what === "analysis" || what === "selection") this.draw(); });
+  }
+
+  private goTo(a: Analysis, step: number, t_s: number): void {
+    if (step < 0) this.app.setInstant(0);
+    else this.app.select(step, sampleAt(a, step, t_s));
+  }
+
+  draw(): void {
+    clear(this.body);
+    const a = this.app.analysis;
+    if (!a) { this.body.append(h("p", {}, "Analysing…")); return; }
+    const stale = this.app.analysedPlan !== this.app.plan;
+    const rows = a.verdicts.map((v) => {
+      const where = v.step_index < 0 ? "t = 0 (before the first step)"
+        : `step ${v.step_index} · ${a.steps[v.step_index]?.name ?? ""} at t = ${planTime(v.t_s, a.orbit.period_s)}`;
+      return h("tr", { dataset: { criterion: v.criterion, status: v.status } },
+        h("td", {}, badge(v.status)),
+        h("th", { scope: "row" }, v.title, h("div", { class: "explain" }, v.explanation)),
+        h("td", { class: "num" }, `${num(v.value)} `, h("span", { class: "unit" }, v.unit), h("div", { class: "limit" }, `limit ${num(v.limit)} ${v.unit}`)),
+        h("td", {}, h("a", { href: "#", class: "worst", onclick: (e: Event) => { e.preventDefault(); this.goTo(a, v.step_index, v.t_s); } }, where)),
+      );
+    });
+    this.body.append(
+      stale ? h("p", { class: "stale-note" }, "These verdicts are for the last plan the API accepted; fix the problems in the editor to update them.") : "",
+      h("table", { class: "verdicts" },
+        h("thead", {}, h("tr", {}, h("th", {}, "status"), h("th", {}, "criterion"), h("th", {}, "value / limit"), h("th", {}, "worst at"))),
+        h("tbody", {}, ...rows)),
+      h("p", { class: "note" }, "Criteria of the paper's Table 2 that the static analysis judges; the dynamic rows come from a simulation (Simulation tab)."),
+      this.stepTable(a),
+    );
+  }
+
+  private stepTable(a: Analysis): HTMLElement {
+    const tl = timeline(a);
+    const statusOf = new Map(tl.steps.map((s) => [s.index, s.status]));
+    return h("details", { class: "steps-table", open: true },
+      h("summary", {}, "Per step"),
+      h("table", {},
+        h("thead", {}, h("tr", {}, ...["#", "step", "status", "duration", "stable", "min margin", "region at end", "k_roll / k_yaw at end"].map((t) => h("th", {}, t)))),
+        h("tbody", {}, ...a.steps.map((st) => h("tr", {
+          class: this.app.selectedStep === st.index ? "selected" : "", tabindex: "0",
+          onclick: () => this.app.select(st.index),
+          onkeydown: (e: KeyboardEvent) => { if (e.key === "Enter") this.app.select(st.index); },
+        },
+        h("td", {}, String(st.index)), h("td", {}, st.name), h("td", {}, badge(statusOf.get(st.index) ?? "pass")),
+        h("td", {}, duration(st.duration_s)), h("td", {}, percent(st.share_stable)),
+        h("td", { class: "num" }, num(st.min_margin, 3)), h("td", {}, st.region_end),
+        h("td", { class: "num" }, `${num(st.k_roll_end)} / ${num(st.k_yaw_end)}`))))));
+  }
+}

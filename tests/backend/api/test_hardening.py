@@ -1,0 +1,174 @@
+"""Defaults that let no one in: loopback, bearer token, CORS closed, body cap, no stack traces,
+one structured log line per request, and a health check that tells the database's state."""
+
+from __future__ import annotations
+
+import json
+import logging
+import re
+from collections.abc import Iterator
+from contextlib import contextmanager
+from pathlib import Path
+from typing import Any
+
+import pytest
+import yaml
+from fastapi.testclient import TestClient
+from orbitwright.api import create_app
+from orbitwright.api.middleware import JsonFormatter
+from orbitwright.core.config import DEFAULT_MAX_BODY_BYTES, Settings
+
+from tests.conftest import REPO, free_port
+from tests.utils.plans import demo
+
+STABILITY = {"inertia_kg_m2": [1.0e8, 1.2e8, 0.5e8], "orbit": {"altitude_km": 1000}}
+
+
+@contextmanager
+def _app(tmp_path: Path, **settings: Any) -> Iterator[TestClient]:
+    """The app built with these settings, called in-process without its lifespan (the
+    simulation workers and the 3D viewer are not started; the store opens on first use)."""
+    app = create_app(Settings(data_dir=tmp_path, **settings))
+    try:
+        yield TestClient(app, raise_server_exceptions=False)
+    finally:
+        app.state.store.close()
+
+
+def test_defaults_bind_loopback_with_no_token_and_no_cors(monkeypatch: pytest.MonkeyPatch) -> None:
+    for var in ("ORBITWRIGHT_HOST", "ORBITWRIGHT_TOKEN", "ORBITWRIGHT_CORS_ORIGINS",
+                "ORBITWRIGHT_MAX_BODY_BYTES"):
+        monkeypatch.delenv(var, raising=False)
+    s = Settings()
+    assert s.host == "127.0.0.1" and s.token is None and s.cors_origins == []
+    assert s.max_body_bytes == DEFAULT_MAX_BODY_BYTES
+    makefile = (REPO / "Makefile").read_text()
+    assert re.search(r"^HOST \?= \$\(or \$\(ORBITWRIGHT_HOST\),127\.0\.0\.1\)$", makefile, re.M)
+    compose = yaml.safe_load((REPO / "docker-compose.yml").read_text())
+    for svc in compose["services"].values():
+        for port in svc.get("ports", []):
+            assert str(port).startswith("127.0.0.1:"), port
+
+
+def test_settings_come_from_the_environment(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setenv("ORBITWRIGHT_PORT", "9123")
+    monkeypatch.setenv("ORBITWRIGHT_TOKEN", "s3cret")
+    monkeypatch.setenv("ORBITWRIGHT_CORS_ORIGINS", "http://a.example, http://b.example")
+    monkeypatch.setenv("DATABASE_URL", "postgresql://u:p@db:5432/orbitwright")
+    monkeypatch.setenv("HOST", "0.0.0.0")  # a bare HOST is not ours
+    s = Settings()
+    assert s.port == 9123 and s.host == "127.0.0.1"
+    assert s.token is not None and s.token.get_secret_value() == "s3cret"
+    assert "s3cret" not in repr(s)
+    assert s.cors_origins == ["http://a.example", "http://b.example"]
+    assert s.store_url() == "postgresql+psycopg://u:p@db:5432/orbitwright"
+
+
+@pytest.fixture
+def guarded(tmp_path: Path) -> Iterator[TestClient]:
+    """The app with a bearer token and one allowed CORS origin."""
+    with _app(tmp_path, token="s3cret", cors_origins=["http://dash.example"]) as c:
+        yield c
+
+
+def test_with_a_token_every_request_but_health_must_carry_it(guarded: TestClient) -> None:
+    assert guarded.get("/api/health").status_code == 200
+    for method, path in (("GET", "/api/v1/presets"), ("POST", "/api/v1/stability"),
+                         ("GET", "/api/v1/plans"), ("GET", "/openapi.json"), ("GET", "/docs")):
+        r = guarded.request(method, path, json=STABILITY)
+        assert r.status_code == 401, path
+        assert r.headers["www-authenticate"] == "Bearer"
+        r = guarded.request(method, path, json=STABILITY,
+                            headers={"Authorization": "Bearer wrong"})
+        assert r.status_code == 401 and "invalid" in r.json()["detail"]
+    r = guarded.post("/api/v1/stability", json=STABILITY,
+                     headers={"Authorization": "Bearer s3cret"})
+    assert r.status_code == 200 and r.json()["region"] == "lagrange"
+
+
+def test_cors_is_closed_unless_origins_are_configured(tmp_path: Path,
+                                                      guarded: TestClient) -> None:
+    preflight = {"Origin": "http://dash.example", "Access-Control-Request-Method": "POST",
+                 "Access-Control-Request-Headers": "authorization,content-type"}
+    with _app(tmp_path) as closed:
+        r = closed.options("/api/v1/stability", headers=preflight)
+        assert "access-control-allow-origin" not in r.headers
+        r = closed.get("/api/health", headers={"Origin": "http://dash.example"})
+        assert "access-control-allow-origin" not in r.headers
+    r = guarded.options("/api/v1/stability", headers=preflight)  # no token on a preflight
+    assert r.status_code == 200
+    assert r.headers["access-control-allow-origin"] == "http://dash.example"
+    r = guarded.options("/api/v1/stability", headers={**preflight, "Origin": "http://evil.example"})
+    assert r.headers.get("access-control-allow-origin") != "http://evil.example"
+    r = guarded.get("/api/v1/presets", headers={"Origin": "http://dash.example"})
+    assert r.status_code == 401  # CORS lets the page read the refusal, not past it
+    assert r.headers["access-control-allow-origin"] == "http://dash.example"
+
+
+def test_bodies_above_the_cap_are_a_413_before_they_are_read(tmp_path: Path) -> None:
+    with _app(tmp_path, max_body_bytes=4096) as c:
+        big = demo()
+        big["description"] = "x" * 5000
+        r = c.post("/api/v1/plans", json={"plan": big})
+        assert r.status_code == 413 and "4096" in r.json()["detail"]
+
+        def chunks(n: int) -> Iterator[bytes]:  # no Content-Length: chunked
+            body = json.dumps({"plan": {**demo(), "description": "y" * n}}).encode()
+            for i in range(0, len(body), 1000):
+                yield body[i:i + 1000]
+
+        r = c.post("/api/v1/plans", content=chunks(5000),
+                   headers={"content-type": "application/json"})
+        assert r.status_code == 413
+        r = c.post("/api/v1/plans", content=chunks(100),
+                   headers={"content-type": "application/json"})
+        assert r.status_code == 201, r.text
+
+
+def test_an_unreachable_database_is_a_503_and_the_rest_still_serves(tmp_path: Path) -> None:
+    url = f"postgresql://orbitwright@127.0.0.1:{free_port()}/nothing"  # nobody listens
+    with _app(tmp_path, database_url=url) as c:
+        h = c.get("/api/health")
+        assert h.status_code == 503
+        assert h.json()["database"]["status"] == "unavailable"
+        assert h.json()["database"]["backend"] == "postgresql"
+        assert c.post("/api/v1/stability", json=STABILITY).status_code == 200
+        for r in (c.get("/api/v1/plans"), c.post("/api/v1/plans", json={"plan": demo()})):
+            assert r.status_code == 503
+            assert "unavailable" in r.json()["detail"]
+            assert "Traceback" not in r.text and 'File "' not in r.text
+
+
+def test_health_reports_the_database_and_the_workers(client: TestClient) -> None:
+    b = client.get("/api/health").json()
+    assert b["status"] == "ok"
+    db = b["database"]
+    assert db["status"] == "ok" and db["schema_revision"] == "0001"
+    assert db["backend"] in ("sqlite", "postgresql") and db["latency_ms"] >= 0
+    w = b["workers"]
+    assert w["configured"] >= 1 and w["alive"] == w["configured"] and w["status"] == "ok"
+
+
+def test_one_json_log_line_per_request(tmp_path: Path) -> None:
+    records: list[logging.LogRecord] = []
+
+    class Keep(logging.Handler):
+        def emit(self, record: logging.LogRecord) -> None:
+            records.append(record)
+
+    keep = Keep()
+    logger = logging.getLogger("orbitwright.access")
+    with _app(tmp_path) as c:
+        logger.addHandler(keep)
+        try:
+            c.get("/api/health")
+            c.post("/api/v1/stability", json={"orbit": {}})
+            c.get("/api/v1/nothing")
+        finally:
+            logger.removeHandler(keep)
+    lines = [json.loads(JsonFormatter().format(r)) for r in records]
+    assert [(x["method"], x["path"], x["status"]) for x in lines] == [
+        ("GET", "/api/health", 200), ("POST", "/api/v1/stability", 422),
+        ("GET", "/api/v1/nothing", 404)]
+    for x in lines:
+        assert x["ms"] >= 0 and x["level"] == "info" and x["ts"].endswith("Z")

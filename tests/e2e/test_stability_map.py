@@ -1,0 +1,98 @@
+"""Load the SPS2000 preset, reorder two steps, and see the trajectory and the verdicts change."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from playwright.sync_api import Page, expect
+
+from tests.e2e.conftest import artifact, open_dashboard, wait_for_new_analysis
+
+STEP_ENDS = """() => {
+  const d = document.getElementById('map-plot').data;
+  const t = d.find((x) => x.name === 'step ends');
+  return t ? [t.x, t.y] : null;
+}"""
+
+
+def _verdicts(page: Page) -> dict[str, str]:
+    rows = page.locator("#verdicts table.verdicts tbody tr")
+    out = {}
+    for i in range(rows.count()):
+        r = rows.nth(i)
+        out[str(r.get_attribute("data-criterion"))] = str(r.get_attribute("data-status"))
+    return out
+
+
+def test_reordering_c3_first_changes_the_trajectory_and_the_verdicts(
+        page: Page, dashboard: str) -> None:
+    open_dashboard(page, dashboard, "?preset=sps2000-c1-c2-c3")
+    expect(page.locator("#plan-title")).to_contain_text("C1 → C2 → C3")
+    expect(page.locator("#steps > li")).to_have_count(14)
+    assert _verdicts(page)["moir_stable"] == "pass"
+    expect(page.locator("#timeline .cell.fail")).to_have_count(0)
+    before: Any = page.evaluate(STEP_ENDS)
+    seq = str(page.evaluate("document.body.dataset.analysisSeq"))
+
+    # drag step 3 (C3, the N-S extension) by its handle onto step 0: order C3 → C1 → C2
+    page.locator("#step-3 .handle").drag_to(page.locator("#step-0"))
+    seq = wait_for_new_analysis(page, seq)
+    expect(page.locator("#step-0 .step-name")).to_contain_text("C3 extension")
+    expect(page.locator("#step-1 .step-name")).to_contain_text("C1 vertical")
+
+    assert _verdicts(page)["moir_stable"] == "fail"
+    expect(page.locator("#timeline .cell.fail").first).to_be_visible()
+    assert page.locator("#timeline .cell[data-step='0']").get_attribute("data-status") == "fail"
+    after: Any = page.evaluate(STEP_ENDS)
+    assert before is not None and after is not None
+    assert after != before  # the MOIR at the step ends moved
+    assert abs(after[0][0] - before[0][0]) > 0.01
+
+    # the reordered plan is the C3 → C1 → C2 preset: overlaid, the two trajectories coincide
+    page.select_option("#overlay-preset", "sps2000-c3-c1-c2")
+    page.click("#overlay-add")
+    expect(page.locator("#overlays li")).to_have_count(1)
+    same = page.evaluate("""() => {
+      const d = document.getElementById('map-plot').data;
+      const mine = d.find((x) => x.name === 'step ends');
+      const other = d.find((x) => x.name.endsWith('step ends') && x !== mine);
+      return mine.x.every((v, i) => Math.abs(v - other.x[i]) < 1e-12)
+          && mine.y.every((v, i) => Math.abs(v - other.y[i]) < 1e-12);
+    }""")
+    assert same is True
+    page.locator("#panel-stability").screenshot(path=artifact("e2e-stability-map.png"))
+
+    # undo restores the order and the verdict
+    page.click("#undo")
+    wait_for_new_analysis(page, seq)
+    expect(page.locator("#step-3 .step-name")).to_contain_text("C3 extension")
+    assert _verdicts(page)["moir_stable"] == "pass"
+
+
+def test_selecting_a_step_highlights_it_and_the_link_reopens_it(page: Page, dashboard: str) -> None:
+    open_dashboard(page, dashboard, "?preset=sps2000-c3-c1-c2")
+    page.click("#timeline .cell[data-step='1']")
+    expect(page.locator("#step-1")).to_have_class("step selected")
+    assert "step=1" in page.url
+    page.wait_for_function("""() => document.getElementById('map-plot').data
+        .some((t) => t.name === 'step 1 (selected)')""", timeout=10_000)
+    highlighted = page.evaluate("""() => {
+        const d = document.getElementById('map-plot').data;
+        const sel = d.find((t) => t.name === 'step 1 (selected)');
+        const path = d.find((t) => t.name === 'trajectory');
+        return { width: sel.line.width, base: path.line.width, n: sel.x.length };
+    }""")
+    assert highlighted["width"] > highlighted["base"]
+    assert highlighted["n"] == 1 + 50  # the step's 50 samples, from where step 0 ended
+    # the worst-instant link of a failing verdict selects its step and instant
+    page.locator("#verdicts tr[data-criterion='moir_stable'] a.worst").click()
+    worst = page.evaluate("window.orbitwright.analysis.verdicts[0].step_index")
+    assert f"step={worst}" in page.url
+
+    link = page.url
+    other = page.context.new_page()
+    open_dashboard(other, link.split("/?")[0], "?" + link.split("?", 1)[1])
+    expect(other.locator(f"#step-{worst}")).to_have_class("step selected")
+    assert other.evaluate("window.orbitwright.instant") == page.evaluate(
+        "window.orbitwright.instant")
+    other.close()
