@@ -412,3 +412,28 @@ def test_removing_everything_is_reported_at_the_step() -> None:
 
 def test_an_empty_structure_at_t0_is_reported_at_the_components() -> None:
     assert location({}, []) == ("components",)
+
+
+def test_bodies_at_places_each_moving_part_where_its_motion_has_carried_it() -> None:
+    base = box(1000.0, [0.0, 0.0, 0.0], [10.0, 10.0, 10.0])
+    rod = Rod(10.0, np.array([0.0, 0.0, 5.0]), np.array([0.0, 0.0, 6.0]))
+    cart = PointMass(5.0, np.array([1.0, 0.0, 0.0]))
+    arm = PointMass(2.0, np.array([3.0, 0.0, 0.0]))
+    seq = ConstructionSequence(
+        {"base": base, "rod": rod, "cart": cart, "arm": arm},
+        [Step("all", (Extend("rod", 11.0, 0.5),
+                      Move("cart", np.array([[1.0, 0.0, 0.0], [1.0, 4.0, 0.0]]), 0.2),
+                      Rotate("arm", np.array([0.0, 0.0, 1.0]), np.zeros(3),
+                             math.radians(90.0), math.radians(4.5))))])
+    b = seq.bodies_at(0, 10.0)  # half of every motion: each lasts 20 s
+    rod_now = b["rod"]
+    assert isinstance(rod_now, Rod)
+    assert abs(rod_now.end_m[2] - (5.0 + 6.0)) < 1e-12  # 1 m + 0.5 m/s × 10 s
+    assert np.allclose(b["cart"].cg_m, [1.0, 2.0, 0.0], atol=1e-12)
+    h = 3.0 / math.sqrt(2.0)  # 45° about z
+    assert np.allclose(b["arm"].cg_m, [h, h, 0.0], atol=1e-12)
+    # the composite of these bodies is what evaluate gives at the same instant
+    direct = composite(b.values())
+    ev = seq.evaluate(0, [10.0])
+    assert np.allclose(direct.inertia_kg_m2, ev.inertia_kg_m2[0], rtol=1e-12, atol=1e-9)
+    assert seq.bodies_at(0, 0.0)["cart"] is cart  # at the step's start: the part as it was

@@ -31,11 +31,16 @@ def test_structure_at_t0_is_drawn_from_the_plan_components() -> None:
     assert {p.state for p in parts.values()} == {"fixed"}
 
 
-def test_moving_parts_are_drawn_at_the_step_start_with_a_ghost_at_its_end() -> None:
+def test_moving_parts_are_drawn_where_their_motion_is_with_a_ghost_at_its_end() -> None:
     parts = _geometry().parts(Instant(0, 100.0))  # the mast deploys for 550 s
     moving, ghosts = _by_id(parts, "moving"), _by_id(parts, "ghost")
     assert set(moving) == {"mast", "tip"} and set(ghosts) == {"mast", "tip"}
-    assert moving["mast"].points == ((0.0, 0.0, 5.0), (0.0, 0.0, 10.0))
+    # after 100 s at 0.1 m/s: the 5 m mast is 15 m long, the tip has gone 10 m
+    assert moving["mast"].points is not None
+    assert moving["mast"].points[0] == (0.0, 0.0, 5.0)
+    assert abs(moving["mast"].points[1][2] - 20.0) < 1e-9
+    assert moving["tip"].position_m is not None
+    assert abs(moving["tip"].position_m[2] - 20.0) < 1e-9
     # 5 m + 60 m: the rod deploys from its fixed start to its new length
     assert ghosts["mast"].points is not None
     assert abs(ghosts["mast"].points[1][2] - 65.0) < 1e-9

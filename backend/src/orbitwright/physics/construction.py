@@ -176,6 +176,10 @@ class _Motion:
     def final(self) -> Body:
         raise NotImplementedError
 
+    def body_at(self, tau_s: float) -> Body:
+        """The part as it is at step-local time ``tau_s`` (its end state past the motion)."""
+        raise NotImplementedError
+
 
 def _const(v: FloatArray, n: int) -> FloatArray:
     return np.broadcast_to(v, (n, *v.shape)).copy()
@@ -218,6 +222,10 @@ class _MoveMotion(_Motion):
     def final(self) -> Body:
         return self.body.translated(self.path_m[-1] - self.path_m[0])
 
+    def body_at(self, tau_s: float) -> Body:
+        pos, _ = self._position(np.array([min(self.speed_m_s * tau_s, self.cum[-1])]))
+        return self.body.translated(pos[0] - self.path_m[0])
+
 
 @dataclass
 class _ExtendMotion(_Motion):
@@ -247,6 +255,10 @@ class _ExtendMotion(_Motion):
 
     def final(self) -> Body:
         return self.body.with_length(self.to_length_m)
+
+    def body_at(self, tau_s: float) -> Body:
+        return self.body.with_length(
+            self.l0 + self.sign * self.speed_m_s * min(tau_s, self.duration_s))
 
 
 @dataclass
@@ -280,6 +292,10 @@ class _RotateMotion(_Motion):
 
     def final(self) -> Body:
         return self.body.rotated(rotation_matrix(self.u, self.angle_rad), self.pivot_m)
+
+    def body_at(self, tau_s: float) -> Body:
+        alpha = self.sign * self.rate_rad_s * min(tau_s, self.duration_s)
+        return self.body.rotated(rotation_matrix(self.u, alpha), self.pivot_m)
 
 
 # -- configuration over time -----------------------------------------------------------------
@@ -326,6 +342,7 @@ class _PreparedStep:
     static_second: FloatArray  # Σ J + m(|c|²E - c cᵀ) about the origin
     motions: list[_Motion]
     present: tuple[str, ...]  # ids present during the step (after adds/removes)
+    by_id: dict[str, _Motion]  # the motions, by the id of the part they move
 
 
 _Props = tuple[float, FloatArray, FloatArray]
@@ -475,7 +492,8 @@ class ConstructionSequence:
         static = [b for k, b in bodies.items() if k not in motions]
         sm, sf, ss = _sums(static, cache)
         prepared = _PreparedStep(
-            si, step.name, start_s, duration, sm, sf, ss, list(motions.values()), tuple(bodies)
+            si, step.name, start_s, duration, sm, sf, ss, list(motions.values()), tuple(bodies),
+            dict(motions),
         )
         after = dict(bodies)
         for cid, mo in motions.items():
@@ -495,8 +513,8 @@ class ConstructionSequence:
     def bodies_at(self, step_index: int, tau_s: float) -> dict[str, Body]:
         """The parts as they are at local time ``tau_s`` of step ``step_index`` (-1: t = 0).
 
-        Moving parts are placed by applying their motion's end state when ``tau_s`` is past
-        their duration; in between they are returned at their start of the step.
+        A moving part is where its motion has carried it at ``tau_s`` (at its start for
+        ``tau_s`` = 0, at its end state once ``tau_s`` is past the motion's duration).
         """
         if step_index < 0:
             return dict(self.initial)
@@ -510,6 +528,9 @@ class ConstructionSequence:
                     a.body for a in self.steps[step_index].actions
                     if isinstance(a, Add) and a.component_id == k
                 )
+        if tau_s > 0.0:
+            for cid, mo in self._prepared[step_index].by_id.items():
+                out[cid] = mo.body_at(tau_s)
         return out
 
     def initial_configuration(self) -> Configuration:

@@ -12,10 +12,10 @@ the velocity, y pitch = N-S, z nadir). The structure frame sits at ``-C(t)`` fro
 
 Moving parts
 ------------
-``bodies_at`` returns a part that moves during a step at its pose at the *start* of the step
-until the step ends. The view draws it there in the moving colour and, as a ghost, where the
-step leaves it, so that scrubbing shows where each motion goes; the composite CG, principal
-axes and MOIR move continuously (they come from ``evaluate``).
+``bodies_at`` returns a part that moves during a step where its motion has carried it at the
+instant. The view draws it there in the moving colour and, as a ghost, where the step leaves
+it, so that scrubbing plays each motion and shows where it goes; the composite CG, principal
+axes and MOIR come from ``evaluate``.
 """
 
 from __future__ import annotations
@@ -180,8 +180,8 @@ class PlanGeometry:
                     radius_m=min(max(gyration, 0.005 * self.size_m), 0.05 * self.size_m))
 
     def parts(self, instant: Instant) -> list[Part]:
-        """The parts at ``instant``: fixed, moving (where the step starts them), their ghosts
-        (where the step leaves them) and the parts this step attached."""
+        """The parts at ``instant``: fixed, moving (where their motion has carried them), their
+        ghosts (where the step leaves them) and the parts this step attached."""
         k = instant.step_index
         bodies = self.sequence.bodies_at(k, instant.tau_s)
         if k < 0:
