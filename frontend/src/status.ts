@@ -1,16 +1,7 @@
-// Pass / warn / fail of each sampled instant, for the timeline strip.
-//
-// The rule is the API's own for the MOIR criterion (physics/criteria.py, moir_stable) applied
-// to each instant of the analysis, with the boundary band the API reports: fail below
-// -band, warn within ±band (on a boundary) or in the DeBra-Delp region (unstable with a
-// damper), pass otherwise. Nothing here is physics: it only classifies the API's numbers.
+// The timeline strip: the API's pass / warn / fail of each sampled instant
+// (samples.status, physics/criteria.py instant_status), grouped by step. Nothing here
+// classifies or computes: the page only groups what the API says.
 import type { Analysis, Status } from "./types";
-
-export function sampleStatus(region: string, margin: number, band: number): Status {
-  if (!(margin >= -band)) return "fail"; // also NaN
-  if (margin <= band || region === "debra_delp") return "warn";
-  return "pass";
-}
 
 export function worst(a: Status, b: Status): Status {
   const rank: Record<Status, number> = { pass: 0, warn: 1, fail: 2 };
@@ -41,7 +32,7 @@ export interface StepStatus {
 /** Every sample's status and, per step, its worst status and runs. */
 export function timeline(a: Analysis): { samples: Status[]; steps: StepStatus[] } {
   const s = a.samples;
-  const samples = s.margin.map((m, i) => sampleStatus(s.region[i], m, a.boundary_band));
+  const samples = s.status;
   const steps: StepStatus[] = [];
   for (let i = 0; i < samples.length; i++) {
     const k = s.step_index[i];

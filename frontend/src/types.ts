@@ -105,6 +105,7 @@ export interface Samples {
   region: RegionName[];
   failing_modes: string[][];
   margin: number[];
+  status: Status[]; // the API's pass / warn / fail of each instant
   principal_axis_offset_deg: Vec3[];
 }
 

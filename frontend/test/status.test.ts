@@ -1,5 +1,5 @@
 import { describe, expect, it } from "vitest";
-import { runs, sampleStatus, timeline } from "../src/status";
+import { runs, timeline } from "../src/status";
 import { sampleAt, segments, stepColour, stepEndSample } from "../src/trajectory";
 import type { Analysis } from "../src/types";
 
@@ -12,12 +12,15 @@ function analysis(): Analysis {
   const t_s = [0, 0, 50, 100, 100, 100, 150, 200];
   const region = margin.map((m) => (m > 0 ? "lagrange" : "unstable")) as Analysis["samples"]["region"];
   region[6] = "debra_delp";
+  // the API's per-instant status (fail below the band, warn on a boundary or in DeBra-Delp)
+  const status: Analysis["samples"]["status"] =
+    ["pass", "pass", "fail", "warn", "pass", "pass", "warn", "pass"];
   const k_roll = margin.map((m) => 0.5 + m);
   const k_yaw = margin.map((m) => 0.2 + m);
   return {
     plan_name: "t", orbit: { altitude_km: 1000, rate_rad_s: 1e-3, period_s: 6000 }, t_end_s: 200,
     share_stable: 0.7, boundary_band: BAND,
-    samples: { t_s, step_index, margin, region, k_roll, k_yaw, k_pitch: margin, mass_kg: margin, failing_modes: [], principal_axis_offset_deg: [] },
+    samples: { t_s, step_index, margin, status, region, k_roll, k_yaw, k_pitch: margin, mass_kg: margin, failing_modes: [], principal_axis_offset_deg: [] },
     steps: [0, 1, 2].map((index) => ({
       index, name: `s${index}`, t_start_s: [0, 100, 100][index], t_end_s: [100, 100, 200][index],
       duration_s: [100, 0, 100][index], share_stable: 1, min_margin: 0, worst_t_s: 0,
@@ -27,14 +30,10 @@ function analysis(): Analysis {
   };
 }
 
-describe("status of an instant (the API's MOIR rule)", () => {
-  it("fails below the band, warns on a boundary or in DeBra-Delp, passes otherwise", () => {
-    expect(sampleStatus("unstable", -0.01, BAND)).toBe("fail");
-    expect(sampleStatus("lagrange", 5e-7, BAND)).toBe("warn");
-    expect(sampleStatus("unstable", -5e-7, BAND)).toBe("warn");
-    expect(sampleStatus("debra_delp", 0.01, BAND)).toBe("warn");
-    expect(sampleStatus("lagrange", 0.01, BAND)).toBe("pass");
-    expect(sampleStatus("lagrange", Number.NaN, BAND)).toBe("fail");
+describe("timeline of the API's per-instant status", () => {
+  it("takes each instant's status from the API as it is", () => {
+    const a = analysis();
+    expect(timeline(a).samples).toEqual(a.samples.status);
   });
   it("groups consecutive statuses into runs", () => {
     expect(runs(["pass", "pass", "fail", "pass"])).toEqual([

@@ -99,6 +99,7 @@ def to_json(r: PlanAnalysis) -> dict[str, Any]:
         "region": region_names,
         "failing_modes": [mode_lists[int(f)] for f in a.failing_modes],
         "margin": a.margin,
+        "status": criteria.instant_status(a),
         "relative_momentum_kg_m2_s": c.relative_momentum_kg_m2_s,
     }
     steps = []

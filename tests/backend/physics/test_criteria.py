@@ -218,3 +218,18 @@ def test_attitude_excursion_passes_warns_and_fails_at_the_stated_angles() -> Non
     assert near.status == "warn"
     tumble = attitude_excursion(np.radians([0.0, 45.0, 90.0, 170.0, 10.0]))
     assert tumble.status == "fail" and tumble.sample_index == 3 and tumble.limit == 90.0
+
+
+def test_instant_status_applies_the_moir_rule_to_every_instant() -> None:
+    from orbitwright.physics.criteria import BOUNDARY_BAND, instant_status
+    from orbitwright.physics.stability import assess
+
+    inertia = np.array([
+        np.diag([1.0e8, 1.2e8, 0.5e8]),  # Lagrange, margin 0.4: pass
+        np.diag([1.0e8, 0.6e8, 0.5e8]),  # roll-yaw divergent: fail
+        np.diag([2.0, 2.0, 1.0]),  # k_yaw exactly 0, on a boundary: warn
+        np.diag([1.8095238, 0.9095238, 1.0]),  # DeBra-Delp: warn (a damper destabilises it)
+    ])
+    a = assess(inertia, 1e-3)
+    assert abs(a.margin[2]) <= BOUNDARY_BAND
+    assert instant_status(a) == ["pass", "fail", "warn", "warn"]

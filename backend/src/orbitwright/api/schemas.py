@@ -216,6 +216,9 @@ class Samples(BaseModel):
     region: list[RegionName]
     failing_modes: list[list[ModeName]]
     margin: list[float]
+    status: list[StatusName] = Field(
+        description="Pass / warn / fail of each instant by the MOIR criterion's rule."
+    )
     relative_momentum_kg_m2_s: list[Vec3]
 
 

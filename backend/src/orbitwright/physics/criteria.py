@@ -194,3 +194,14 @@ def attitude_excursion(axis_deviation_rad: NDArray[np.float64]) -> Verdict:
                "(paper §III.B, Table 2).")
     return Verdict("attitude_excursion", "Attitude restored before it exceeds 90°", status,
                    value, 90.0, "deg", worst, why)
+
+
+def instant_status(assessment: Assessment) -> list[Status]:
+    """Pass / warn / fail of every sampled instant, by the rule of :func:`moir_stable`: fail
+    below ``-BOUNDARY_BAND``, warn on a boundary (within the band) or in the DeBra-Delp region,
+    pass otherwise. For the timeline of a plan."""
+    m = assessment.margin
+    warn = (np.abs(m) <= BOUNDARY_BAND) | (assessment.region == Region.DEBRA_DELP)
+    codes = np.where(m < -BOUNDARY_BAND, 2, np.where(warn, 1, 0))
+    names: tuple[Status, Status, Status] = ("pass", "warn", "fail")
+    return [names[c] for c in codes.tolist()]
