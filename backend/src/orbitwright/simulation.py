@@ -139,23 +139,26 @@ def prepare(plan: Plan, *, model: ModelName = "kinematic", torques: tuple[str, .
                          f"{limits.max_components}")
     if synchronous:
         if t_end > limits.sync_max_orbits * period:
-            raise LimitError("t_end_s", f"{t_end / period:.1f} orbits are past the synchronous "
-                             f"budget of {limits.sync_max_orbits:g} orbits; submit it to "
-                             "POST /api/v1/simulations (the job API)", use_jobs=True)
+            raise _past_budget("t_end_s", f"{t_end / period:.1f} orbits are past the synchronous "
+                               f"budget of {limits.sync_max_orbits:g} orbits")
         if n_comp > limits.sync_max_components:
-            raise LimitError("plan", f"{n_comp} components are past the synchronous budget of "
-                             f"{limits.sync_max_components}; submit it to POST "
-                             "/api/v1/simulations (the job API)", use_jobs=True)
+            raise _past_budget("plan", f"{n_comp} components are past the synchronous budget "
+                               f"of {limits.sync_max_components}")
         if samples > limits.sync_max_samples:
-            raise LimitError("sample_s", f"{samples} samples are past the synchronous budget "
-                             f"of {limits.sync_max_samples}; submit it to POST "
-                             "/api/v1/simulations (the job API)", use_jobs=True)
+            raise _past_budget("sample_s", f"{samples} samples are past the synchronous budget "
+                               f"of {limits.sync_max_samples}")
     bodies = 1
     if mbs is not None:
         bodies = mbs.max_bodies
         _check_joints(mbs, t_end, limits, synchronous)
     return Prepared(plan, model, tuple(torques), t_end, sample, orbit.rate_rad_s, period,
                     n_comp, bodies)
+
+
+def _past_budget(field: str, what: str) -> LimitError:
+    """A request the synchronous endpoint refuses, pointing to the job API."""
+    return LimitError(field, f"{what}; submit it to POST /api/v1/simulations (the job API)",
+                      use_jobs=True)
 
 
 def _has_joints(plan: Plan) -> bool:
@@ -181,13 +184,11 @@ def _check_joints(mbs: multibody.MultibodySequence, t_end: float, limits: Limits
                          "or lock (null stiffness) the stiffest joints, or shorten t_end_s")
     if synchronous:
         if nb > limits.sync_max_bodies:
-            raise LimitError("plan", f"{nb} bodies are past the synchronous budget of "
-                             f"{limits.sync_max_bodies}; submit it to POST /api/v1/simulations "
-                             "(the job API)", use_jobs=True)
+            raise _past_budget("plan", f"{nb} bodies are past the synchronous budget of "
+                               f"{limits.sync_max_bodies}")
         if steps > limits.sync_max_joint_steps:
-            raise LimitError("plan", f"{why}, past the synchronous budget of "
-                             f"{limits.sync_max_joint_steps}; submit it to POST "
-                             "/api/v1/simulations (the job API)", use_jobs=True)
+            raise _past_budget("plan", f"{why}, past the synchronous budget of "
+                               f"{limits.sync_max_joint_steps}")
 
 
 def _present_counts(seq: ConstructionSequence) -> list[dict[str, Any]]:

@@ -371,6 +371,23 @@ def _sums(bodies: Sequence[Body], cache: dict[int, _Props] | None = None
     return float(m.sum()), (m[:, None] * c).sum(axis=0), j.sum(axis=0) + parallel_axis(m, c).sum(0)
 
 
+def check_one_action_per_component(step_index: int, actions: Sequence[object]) -> None:
+    """Refuse a step whose actions name one component twice (one action per component per
+    step), with the location of the second action."""
+    touched: dict[str, int] = {}
+    for ai, action in enumerate(actions):
+        cid = getattr(action, "component_id", None)
+        if cid is None:
+            continue
+        if cid in touched:
+            raise SequenceError(
+                ("steps", step_index, "actions", ai, "component_id"),
+                f"component '{cid}' is already used by action {touched[cid]} of this step; "
+                "one action per component per step",
+            )
+        touched[cid] = ai
+
+
 class ConstructionSequence:
     """A structure and the steps that build it, prepared for evaluation at any instant.
 
@@ -416,18 +433,7 @@ class ConstructionSequence:
     ) -> tuple[_PreparedStep, dict[str, Body]]:
         bodies = dict(bodies)
         loc = ("steps", si, "actions")
-        touched: dict[str, int] = {}
-        for ai, action in enumerate(step.actions):
-            cid = getattr(action, "component_id", None)
-            if cid is None:
-                continue
-            if cid in touched:
-                raise SequenceError(
-                    (*loc, ai, "component_id"),
-                    f"component '{cid}' is already used by action {touched[cid]} of this step; "
-                    "one action per component per step",
-                )
-            touched[cid] = ai
+        check_one_action_per_component(si, step.actions)
         # instants first: removes and adds at the step's start
         for ai, action in enumerate(step.actions):
             if isinstance(action, Remove):

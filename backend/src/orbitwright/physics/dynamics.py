@@ -119,7 +119,7 @@ import itertools
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
-from typing import Final, Literal
+from typing import Any, Final, Literal
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -676,6 +676,31 @@ def _outputs(piece: _Piece, seq: ConstructionSequence | None, t: FloatArray, y: 
     return out
 
 
+def common_columns(cat: dict[str, FloatArray], names: Sequence[str]) -> dict[str, Any]:
+    """The columns every simulation result shares, from concatenated segment outputs (keys as
+    :func:`_outputs` writes them); the multibody engine builds its result from them too."""
+    return {
+        "t_s": cat["t_s"],
+        "step_index": cat["step_index"].astype(np.int64),
+        "quaternion_bl": cat["quaternion_bl"],
+        "angles_rad": cat["angles_rad"],
+        "rates_rel_rad_s": cat["rates_rel_rad_s"],
+        "rates_inertial_rad_s": cat["rates_inertial_rad_s"],
+        "axis_deviation_rad": cat["axis_deviation_rad"],
+        "mass_kg": cat["mass_kg"],
+        "inertia_kg_m2": cat["inertia_kg_m2"],
+        "principal_axis_offset_rad": cat["principal_axis_offset_rad"],
+        "relative_momentum_kg_m2_s": cat["relative_momentum_kg_m2_s"],
+        "torques_n_m": {name: cat["torque:" + name] for name in names},
+        "total_momentum_body_kg_m2_s": cat["total_momentum_body_kg_m2_s"],
+        "total_momentum_inertial_kg_m2_s": cat["total_momentum_inertial_kg_m2_s"],
+        "total_momentum_magnitude_kg_m2_s": cat["total_momentum_magnitude_kg_m2_s"],
+        "jacobi_kg_m2_s2": cat["jacobi_kg_m2_s2"],
+        "base_offset_m": cat["base_offset_m"],
+        "base_velocity_m_s": cat["base_velocity_m_s"],
+    }
+
+
 def simulate(
     sequence: ConstructionSequence | None = None,
     *,
@@ -836,24 +861,7 @@ def simulate(
 
     cat = {key: np.concatenate([p[key] for p in parts]) for key in parts[0]}
     return SimulationResult(
-        t_s=cat["t_s"],
-        step_index=cat["step_index"].astype(np.int64),
-        quaternion_bl=cat["quaternion_bl"],
-        angles_rad=cat["angles_rad"],
-        rates_rel_rad_s=cat["rates_rel_rad_s"],
-        rates_inertial_rad_s=cat["rates_inertial_rad_s"],
-        axis_deviation_rad=cat["axis_deviation_rad"],
-        mass_kg=cat["mass_kg"],
-        inertia_kg_m2=cat["inertia_kg_m2"],
-        principal_axis_offset_rad=cat["principal_axis_offset_rad"],
-        relative_momentum_kg_m2_s=cat["relative_momentum_kg_m2_s"],
-        torques_n_m={name: cat["torque:" + name] for name in names},
-        total_momentum_body_kg_m2_s=cat["total_momentum_body_kg_m2_s"],
-        total_momentum_inertial_kg_m2_s=cat["total_momentum_inertial_kg_m2_s"],
-        total_momentum_magnitude_kg_m2_s=cat["total_momentum_magnitude_kg_m2_s"],
-        jacobi_kg_m2_s2=cat["jacobi_kg_m2_s2"],
-        base_offset_m=cat["base_offset_m"],
-        base_velocity_m_s=cat["base_velocity_m_s"],
+        **common_columns(cat, names),
         segments_s=np.array(segments, dtype=float).reshape(-1, 2),
         orbit_rate_rad_s=omega,
         model=mdl,

@@ -179,7 +179,11 @@ from scipy.linalg.lapack import dposv as _dposv  # type: ignore[import-untyped, 
 
 from orbitwright.physics import construction as cs
 from orbitwright.physics.construction import SequenceError
-from orbitwright.physics.dynamics import SimulationCancelled, lvlh_to_inertial_dcm
+from orbitwright.physics.dynamics import (
+    SimulationCancelled,
+    common_columns,
+    lvlh_to_inertial_dcm,
+)
 from orbitwright.physics.mass_properties import (
     Body,
     composite,
@@ -772,17 +776,7 @@ class MultibodySequence:
         parts = dict(parts)
         setpoints = {k: v.copy() for k, v in setpoints.items()}
         loc = ("steps", si, "actions")
-        touched: dict[str, int] = {}
-        for ai, action in enumerate(step.actions):
-            cid = getattr(action, "component_id", None)
-            if cid is None:
-                continue
-            if cid in touched:
-                raise SequenceError((*loc, ai, "component_id"),
-                                    f"component '{cid}' is already used by action "
-                                    f"{touched[cid]} of this step; one action per component "
-                                    "per step")
-            touched[cid] = ai
+        cs.check_one_action_per_component(si, step.actions)
         changed = False
         for ai, action in enumerate(step.actions):
             if not isinstance(action, cs.Remove):
@@ -1417,24 +1411,7 @@ def simulate(
             col = np.concatenate(blocks) if blocks else np.full((n, width), np.nan)
             jt[what][key] = col[:, 0] if width == 1 else col
     return MultibodyResult(
-        t_s=cat["t_s"],
-        step_index=cat["step_index"].astype(np.int64),
-        quaternion_bl=cat["quaternion_bl"],
-        angles_rad=cat["angles_rad"],
-        rates_rel_rad_s=cat["rates_rel_rad_s"],
-        rates_inertial_rad_s=cat["rates_inertial_rad_s"],
-        axis_deviation_rad=cat["axis_deviation_rad"],
-        mass_kg=cat["mass_kg"],
-        inertia_kg_m2=cat["inertia_kg_m2"],
-        principal_axis_offset_rad=cat["principal_axis_offset_rad"],
-        relative_momentum_kg_m2_s=cat["relative_momentum_kg_m2_s"],
-        torques_n_m={name: cat["torque:" + name] for name in names},
-        total_momentum_body_kg_m2_s=cat["total_momentum_body_kg_m2_s"],
-        total_momentum_inertial_kg_m2_s=cat["total_momentum_inertial_kg_m2_s"],
-        total_momentum_magnitude_kg_m2_s=cat["total_momentum_magnitude_kg_m2_s"],
-        jacobi_kg_m2_s2=cat["jacobi_kg_m2_s2"],
-        base_offset_m=cat["base_offset_m"],
-        base_velocity_m_s=cat["base_velocity_m_s"],
+        **common_columns(cat, names),
         joint_ids=ids,
         joint_translation_m=jt["translation"],
         joint_translation_deflection_m=jt["translation_deflection"],
