@@ -8,7 +8,12 @@ undeflected; its joint modes span 1.2-109 Ω. Baseline measured in the same run:
 engine (``dynamics.simulate``) on the same structure frozen, so the ratio says what the
 joints cost. Numbers are CPU seconds (``time.process_time``): the machine is shared.
 
-Run: ``.venv/bin/python bench/bench_multibody.py [orbits]``
+The default kernel (MuJoCo) is timed; ``--kane`` also times the numpy kernel on the same run.
+Accuracy: the first orbit against a tight run (DOP853, rtol 1e-11). Later the boom tumbles out
+of plane and the motion is chaotic, so end states at two tolerances are compared only to show
+it (they differ by degrees: the benchmark measures cost, not a trajectory).
+
+Run: ``.venv/bin/python bench/bench_multibody.py [orbits] [--kane]``
 """
 
 from __future__ import annotations
@@ -19,6 +24,7 @@ import sys
 import time
 from pathlib import Path
 
+import mujoco  # type: ignore[import-untyped, unused-ignore]
 import numpy as np
 import scipy
 
@@ -60,8 +66,23 @@ def chain() -> tuple[dict[str, mp.Body], dict[str, mb.Joint]]:
     return initial, joints
 
 
+def _run(seq: mb.MultibodySequence, orbits: float, **kw: object) -> tuple[mb.MultibodyResult,
+                                                                         float]:
+    t0 = time.process_time()
+    r = mb.simulate(seq, orbit_rate_rad_s=OM, t_end_s=orbits * PERIOD, sample_s=PERIOD / 100,
+                    initial_angles_rad=[0.0, math.radians(10.0), 0.0], **kw)  # type: ignore[arg-type]
+    return r, time.process_time() - t0
+
+
+def _hinge_gap_deg(a: mb.MultibodyResult, b: mb.MultibodyResult) -> float:
+    return math.degrees(max(float(np.max(np.abs(a.joint_rotation_rad[k]
+                                                 - b.joint_rotation_rad[k])))
+                            for k in a.joint_ids))
+
+
 def main() -> None:
-    orbits = float(sys.argv[1]) if len(sys.argv) > 1 else 10.0
+    args = [a for a in sys.argv[1:] if not a.startswith("--")]
+    orbits = float(args[0]) if args else 10.0
     t_end = orbits * PERIOD
     initial, joints = chain()
     seq = mb.MultibodySequence(initial, joints, [])
@@ -73,28 +94,37 @@ def main() -> None:
                            t_end_s=t_end, sample_s=PERIOD / 100, initial_angles_rad=angles,
                            model="rigid")
     t_rigid = time.process_time() - t0
-
-    t0 = time.process_time()
-    r = mb.simulate(seq, orbit_rate_rad_s=OM, t_end_s=t_end, sample_s=PERIOD / 100,
-                    initial_angles_rad=angles)
-    t_dyn = time.process_time() - t0
+    r, t_dyn = _run(seq, orbits)
     jac = r.jacobi_kg_m2_s2
 
     print(f"machine: {platform.machine()} python {platform.python_version()} "
-          f"numpy {np.__version__} scipy {scipy.__version__}")
+          f"numpy {np.__version__} scipy {scipy.__version__} mujoco {mujoco.__version__}")
     print(f"chain: {SEGMENTS} segments, {seq._initial_tree.nd} joint coordinates, joint "
           f"modes {w[0] / OM:.1f}-{w[-1] / OM:.1f} Ω, implied steps "
           f"{seq.implied_steps(t_end)}")
     print(f"baseline: rigid engine on the frozen structure, {orbits:g} orbits: "
           f"{t_rigid:.2f} s CPU, {rigid.rhs_evaluations} evaluations")
-    print(f"dynamic multibody ({r.method}, rtol {r.rtol:g}), {orbits:g} orbits: {t_dyn:.1f} s "
-          f"CPU, ratio {t_dyn / t_rigid:.0f}x baseline, target <= 5 s; "
-          f"{r.rhs_evaluations} state evaluations "
-          f"({1e6 * t_dyn / r.rhs_evaluations:.0f} us each)")
-    print(f"    base pitch at the end {math.degrees(r.angles_rad[-1, 1]):+.3f} deg (rigid "
-          f"{math.degrees(rigid.angles_rad[-1, 1]):+.3f} deg); largest hinge deflection "
+    print(f"dynamic multibody, {r.kernel} kernel ({r.method}, rtol {r.rtol:g}), {orbits:g} "
+          f"orbits: {t_dyn:.2f} s CPU, ratio {t_dyn / t_rigid:.0f}x baseline, target <= 5 s; "
+          f"{r.rhs_evaluations} state evaluations ({1e6 * t_dyn / r.rhs_evaluations:.0f} us "
+          "each, integrator and outputs included)")
+    print(f"    largest hinge deflection "
           f"{math.degrees(max(np.max(np.abs(v)) for v in r.joint_deflection_rad.values())):.3f}"
           f" deg; Jacobi integral fell by {(jac[0] - jac[-1]) / abs(jac[0]):.3e} (damped)")
+    one, _ = _run(seq, 1.0)
+    tight, _ = _run(seq, 1.0, method="DOP853", rtol=1e-11)
+    print(f"accuracy over the first orbit against DOP853 rtol 1e-11: base attitude "
+          f"{math.degrees(float(np.max(np.abs(one.angles_rad - tight.angles_rad)))):.2e} deg, "
+          f"hinges {_hinge_gap_deg(one, tight):.2e} deg")
+    tight_all, _ = _run(seq, orbits, rtol=1e-11)
+    print(f"chaos: after {orbits:g} orbits the base attitude at rtol 1e-9 and 1e-11 differs by "
+          f"{math.degrees(float(np.max(np.abs(r.angles_rad[-1] - tight_all.angles_rad[-1])))):.1f}"
+          " deg")
+    if "--kane" in sys.argv:
+        rk, t_kane = _run(seq, orbits, kernel="kane")
+        print(f"numpy (Kane) kernel, same run: {t_kane:.1f} s CPU, ratio "
+              f"{t_kane / t_rigid:.0f}x baseline, {t_kane / t_dyn:.1f}x the MuJoCo kernel; "
+              f"{rk.rhs_evaluations} state evaluations")
 
 
 if __name__ == "__main__":

@@ -151,7 +151,13 @@ export interface SimulationDocument {
   t_end_s: number;
   sample_s: number;
   orbit_period_s: number;
-  integrator: { method: string; rtol: number; atol: number; rhs_evaluations: number };
+  integrator: {
+    method: string;
+    rtol: number;
+    atol: number;
+    rhs_evaluations: number;
+    kernel: string | null;
+  };
   result: Record<string, unknown> & {
     t_s: number[]; t_orbits: number[]; step_index: number[];
     roll_deg: number[]; pitch_deg: number[]; yaw_deg: number[];

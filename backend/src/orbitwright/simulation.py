@@ -78,10 +78,13 @@ class Prepared:
     components: int
     bodies: int = 1
     """Dynamic model: most bodies at once (1 otherwise)."""
+    kernel: str = multibody.DEFAULT_KERNEL
+    """Dynamic model: what evaluates the equations of motion (``multibody.KERNELS``)."""
 
 
 def prepare(plan: Plan, *, model: ModelName = "kinematic", torques: tuple[str, ...] = (
         "gravity_gradient",), t_end_s: float | None = None, sample_s: float | None = None,
+            kernel: str = multibody.DEFAULT_KERNEL,
             limits: Limits = Limits(), synchronous: bool = False,
             sequence: ConstructionSequence | None = None) -> Prepared:
     """Check a request against the limits and fill in the defaults.
@@ -103,6 +106,9 @@ def prepare(plan: Plan, *, model: ModelName = "kinematic", torques: tuple[str, .
                              + ", ".join(sorted(TORQUE_MODELS)))
     if len(set(torques)) != len(torques):
         raise LimitError("torques", "each torque may be named once")
+    if kernel not in multibody.KERNELS:
+        raise LimitError("kernel", f"unknown kernel '{kernel}'; available: "
+                         + ", ".join(multibody.KERNELS))
     mbs: multibody.MultibodySequence | None = None
     seq: ConstructionSequence | None = None
     if model == "dynamic":
@@ -152,7 +158,7 @@ def prepare(plan: Plan, *, model: ModelName = "kinematic", torques: tuple[str, .
         bodies = mbs.max_bodies
         _check_joints(mbs, t_end, limits, synchronous)
     return Prepared(plan, model, tuple(torques), t_end, sample, orbit.rate_rad_s, period,
-                    n_comp, bodies)
+                    n_comp, bodies, kernel)
 
 
 def _past_budget(field: str, what: str) -> LimitError:
@@ -209,6 +215,7 @@ def run(p: Prepared, progress: Callable[[float], None] | None = None,
             initial_angles_rad=np.radians(att.angles_deg),
             initial_rates_rad_s=np.radians(att.rates_deg_s),
             torques=[TORQUE_MODELS[n]() for n in p.torques],
+            kernel=p.kernel,
             progress=progress,
             should_stop=should_stop,
             max_segment_s=max_segment_s,
@@ -272,7 +279,8 @@ def document(p: Prepared, r: Result) -> dict[str, Any]:
         "sample_s": p.sample_s,
         "orbit_period_s": p.period_s,
         "integrator": {"method": r.method, "rtol": r.rtol, "atol": r.atol,
-                       "rhs_evaluations": r.rhs_evaluations},
+                       "rhs_evaluations": r.rhs_evaluations,
+                       "kernel": r.kernel if isinstance(r, multibody.MultibodyResult) else None},
         "verdicts": [_verdict(criteria.attitude_excursion(r.axis_deviation_rad), r)],
         "result": columns(r),
     }

@@ -151,3 +151,25 @@ def test_limits_on_bodies_and_joint_stiffness_are_named(client: TestClient) -> N
     r = client.post("/api/v1/simulations", json={"plan": doc, "options": {
         "model": "dynamic", "t_end_s": 3 * PERIOD_S}})
     assert r.status_code == 422 and "joint stiffness" in r.json()["detail"][0]["msg"]
+
+
+def test_both_kernels_are_offered_and_agree(client: TestClient) -> None:
+    """options.kernel picks what evaluates the equations of motion; the result says which,
+    and the two kernels give the same motion (to the integrator's tolerance)."""
+    runs = {}
+    for kernel in ("mujoco", "kane"):
+        r = _post(client, plan(), t_end_s=600.0, sample_s=60.0, kernel=kernel)
+        assert r.status_code == 200, r.text
+        assert r.json()["integrator"]["kernel"] == kernel
+        runs[kernel] = r.json()["result"]
+    for col in ("pitch_deg", "roll_deg", "joint_arm1_deflection_deg"):
+        a = np.array(runs["mujoco"][col], dtype=float)
+        b = np.array(runs["kane"][col], dtype=float)
+        assert np.max(np.abs(a - b)) < 1e-6, col
+    rigid = client.post("/api/v1/simulate", json={
+        "plan": plan(), "options": {"model": "rigid", "t_end_s": 60.0}}).json()
+    assert rigid["integrator"]["kernel"] is None
+    r = _post(client, plan(), t_end_s=60.0, kernel="ode45")
+    assert r.status_code == 422
+    d = r.json()["detail"][0]
+    assert d["loc"] == ["body", "options", "kernel"] and "mujoco" in d["msg"]

@@ -270,6 +270,12 @@ class SimulationOptions(_In):
     sample_s: Annotated[float, Field(gt=0.0, allow_inf_nan=False)] | None = Field(
         None, description="Output spacing, s (default: one hundredth of an orbit)."
     )
+    kernel: Literal["mujoco", "kane"] = Field(
+        "mujoco",
+        description="dynamic model only: what evaluates the equations of motion — MuJoCo "
+        "(compiled, the default) or Orbitwright's own Kane's-method kernel in numpy (about ten "
+        "times slower; the two agree to rounding, run both to check a result).",
+    )
 
 
 class SimulateRequest(_In):
@@ -282,6 +288,8 @@ class Integrator(BaseModel):
     rtol: float
     atol: float
     rhs_evaluations: int
+    kernel: str | None = Field(None, description="dynamic model: the kernel that evaluated "
+                               "the equations of motion (mujoco or kane); null otherwise")
 
 
 class SimulationColumns(BaseModel):

@@ -146,16 +146,29 @@ removed part leaves with its own motion), the same rule as the kinematic engine.
 new assembly is put back on the orbit. A jointed part can be removed only when nothing hangs
 on it.
 
+Kernels
+-------
+The equations above are evaluated by one of two kernels that are written independently and
+agree to rounding (``tests/backend/physics/test_mujoco_kernel.py``): this module's numpy
+implementation of Kane's equations (``kernel="kane"``: readable, batched, the reference) and
+MuJoCo's compiled forward dynamics driven with the same loads (``kernel="mujoco"``, the
+default: about ten times cheaper per state, :mod:`orbitwright.physics.mujoco_kernel`). The
+integrator, events and outputs are the same for both; the outputs (mass matrix, momentum,
+Jacobi integral) always come from the numpy kernel, so the conservation checks of a MuJoCo run
+are checks of one kernel against the other.
+
 Integration
 -----------
 One :func:`scipy.integrate.solve_ivp` call per segment; segments end at plan steps, at every
 instant where a setpoint velocity jumps, and at ``max_segment_s``. Joints make the system
 stiff (their frequencies are usually far above Ω), so the default method is ``"LSODA"``
-(Adams/BDF with automatic stiffness detection, Petzold 1983) with a finite-difference Jacobian
-from one batched evaluation; ``"Radau"`` and ``"BDF"`` get the same Jacobian, explicit methods
-(``"DOP853"``) need none. Absolute tolerances are scaled per state: quaternion and hinge angles
-by 1, rates by Ω, slides by the structure's radius of gyration (and Ω times it for their
-rates). The undamped joint frequencies are the square roots of the generalised eigenvalues of
+(Adams/BDF with automatic stiffness detection, Petzold 1983) with a Jacobian: with the numpy
+kernel a finite difference from one batched evaluation, with MuJoCo the stiff part from the
+factorised mass matrix (:mod:`~orbitwright.physics.mujoco_kernel`); ``"Radau"`` and ``"BDF"``
+get the same Jacobian, explicit methods (``"DOP853"``) need none. A middle hinge past
+:data:`GIMBAL_LIMIT_RAD` in any state the integrator tries stops the run. Absolute
+tolerances are scaled per state: quaternion and hinge angles by 1, rates by Ω, slides by the
+structure's radius of gyration (and Ω times it for their rates). The undamped joint frequencies are the square roots of the generalised eigenvalues of
 (K, M) at the setpoints, :func:`joint_frequencies_rad_s`; resolving the fastest one sets
 how many steps a run needs (:meth:`MultibodySequence.implied_steps`).
 
@@ -190,6 +203,7 @@ from orbitwright.physics.mass_properties import (
     principal_axes,
     principal_axis_offset_rad,
 )
+from orbitwright.physics.mujoco_kernel import MujocoKernel
 from orbitwright.physics.rotations import (
     dcm_from_euler321,
     dcm_from_quaternion,
@@ -215,6 +229,9 @@ DEFAULT_RTOL: Final = 1e-9
 DEFAULT_ATOL: Final = 1e-11
 """Dimensionless; scaled per state (module docstring)."""
 DEFAULT_METHOD: Final = "LSODA"
+KERNELS: Final = ("mujoco", "kane")
+DEFAULT_KERNEL: Final = "mujoco"
+"""What evaluates the equations of motion: MuJoCo or this module's numpy kernel."""
 STEPS_PER_PERIOD: Final = 20
 """Integration steps per period of the fastest joint mode counted by
 :meth:`MultibodySequence.implied_steps` (what an accurate run needs when that mode rings)."""
@@ -447,11 +464,19 @@ class _Tree:
         self.kf = self.k.ravel()[flat]
         self.cf = self.c.ravel()[flat]
         self.any_damping = bool(np.any(self.cf > 0.0))
+        self._mujoco: MujocoKernel | None = None
 
     @staticmethod
     def _parent_of(part: _Part) -> str:
         assert part.joint is not None
         return part.joint.parent
+
+    def mujoco(self) -> MujocoKernel:
+        """The assembly as a MuJoCo model (built once per assembly)."""
+        if self._mujoco is None:
+            self._mujoco = MujocoKernel(self.parent, self.mass, self.cg0, self.j0, self.anchor,
+                                        self.axis, self.dof_body, self.dof_kind)
+        return self._mujoco
 
 
 class _Eval(NamedTuple):
@@ -1055,6 +1080,7 @@ class MultibodyResult:
     rtol: float
     atol: float
     rhs_evaluations: int
+    kernel: str = DEFAULT_KERNEL
     model: str = "dynamic"
 
 
@@ -1163,10 +1189,19 @@ def _lvlh_columns(q: FloatArray) -> tuple[FloatArray, FloatArray]:
     return out[:, 0], out[:, 1]
 
 
+class _GimbalLimit(Exception):
+    """A middle hinge passed :data:`GIMBAL_LIMIT_RAD` at ``t_s``."""
+
+    def __init__(self, t_s: float) -> None:
+        super().__init__(t_s)
+        self.t_s = t_s
+
+
 class _Segment:
     """Right-hand side, Jacobian and outputs of one segment."""
 
-    def __init__(self, seg: _Seg, omega: float, models: Sequence[TorqueModel]) -> None:
+    def __init__(self, seg: _Seg, omega: float, models: Sequence[TorqueModel],
+                 kernel: str = "mujoco") -> None:
         self.seg = seg
         self.tree = seg.tree
         self.omega = omega
@@ -1176,7 +1211,15 @@ class _Segment:
         t = self.tree
         self.ny = 7 + 2 * t.nd
         self.hy = np.flatnonzero(t.dof_kind == 2)
+        self.hy_state = 7 + self.hy
         self.nfev = 0
+        self.mj = t.mujoco() if kernel == "mujoco" else None
+        self.ref0f = seg.ref0.ravel()[t.flat]
+        self.ratef = seg.ref_rate.ravel()[t.flat]
+        # the springs and dampers: -K(η - η_r0 - η̇_r (t - t0)) - C(η̇ - η̇_r)
+        self.kf_ref = t.kf * self.ref0f + t.cf * self.ratef
+        self.k_ratef = t.kf * self.ratef
+        self.moving = bool(np.any(self.ratef != 0.0))
 
     def _full(self, t: float, ef: FloatArray) -> tuple[FloatArray, FloatArray]:
         """Every joint coordinate ``(K, nb, 4)`` and the setpoints ``(nb, 4)`` at ``t``."""
@@ -1229,23 +1272,96 @@ class _Segment:
         return out, ev, wr
 
     def rhs(self, t: float, y: FloatArray) -> FloatArray:
+        """``dy/dt`` for :func:`~scipy.integrate.solve_ivp`. A state with a middle hinge past
+        :data:`GIMBAL_LIMIT_RAD` stops the run (checked here rather than by an event
+        function, which ``solve_ivp`` would evaluate on every step at a cost comparable to
+        the step's)."""
+        if self.hy.size and (float(np.max(y[self.hy_state])) > GIMBAL_LIMIT_RAD
+                             or float(np.min(y[self.hy_state])) < -GIMBAL_LIMIT_RAD):
+            raise _GimbalLimit(t)
         if y.ndim == 1:
+            if self.mj is not None:
+                return self._rhs_mujoco(t, y)
             return np.asarray(self.derivatives(t, y[None])[0][0])
         return np.asarray(self.derivatives(t, y.T)[0].T)
 
+    def _rhs_mujoco(self, t: float, y: FloatArray) -> FloatArray:
+        """``dy/dt (ny,)`` of one state, the accelerations from MuJoCo
+        (:mod:`orbitwright.physics.mujoco_kernel`)."""
+        mj = self.mj
+        assert mj is not None
+        tr = self.tree
+        nd = tr.nd
+        self.nfev += 1
+        q0, q1, q2, q3 = y[:4].tolist()
+        norm = math.sqrt(q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3)
+        q0, q1, q2, q3 = q0 / norm, q1 / norm, q2 / norm, q3 / norm
+        q = np.array((q0, q1, q2, q3))
+        w0, ef, df = y[4:7], y[7:7 + nd], y[7 + nd:]
+        mj.position(q, w0, ef, df, self.omega, self.gravity)
+        force = self.kf_ref - tr.kf * ef - tr.cf * df
+        if self.moving:
+            force += (t - self.seg.t0) * self.k_ratef
+        torque = None
+        if self.others:
+            c_bl = dcm_from_quaternion(q)
+            cg, inertia = mj.system_cg_and_inertia()
+            ctx = TorqueContext(self.omega, self.omega * t, inertia, tr.total_mass, cg,
+                                self.seg.step_index, t - self.seg.step_start_s)
+            torque = np.zeros(3)
+            for m in self.others:
+                torque += m.torque(t, c_bl, w0, ctx)
+        udot = mj.accelerations(force, torque)
+        wx, wy, wz = w0.tolist()
+        # ω relative to LVLH: ω0 + Ω C_BL ŷ (C_BL's second column)
+        om = self.omega
+        wx += om * 2.0 * (q1 * q2 + q0 * q3)
+        wy += om * (q0 * q0 - q1 * q1 + q2 * q2 - q3 * q3)
+        wz += om * 2.0 * (q2 * q3 - q0 * q1)
+        out = np.empty(self.ny)
+        out[:4] = (-0.5 * (q1 * wx + q2 * wy + q3 * wz), 0.5 * (q0 * wx + q2 * wz - q3 * wy),
+                   0.5 * (q0 * wy + q3 * wx - q1 * wz), 0.5 * (q0 * wz + q1 * wy - q2 * wx))
+        out[4:7] = udot[:3]
+        out[7:7 + nd] = df
+        out[7 + nd:] = udot[3:]
+        return out
+
     def jac(self, t: float, y: FloatArray, scale: FloatArray) -> FloatArray:
-        """Forward-difference Jacobian from one batched evaluation of ``ny + 1`` states."""
+        """The Jacobian for the implicit methods: with MuJoCo, that of the stiff part from
+        one evaluation (:mod:`orbitwright.physics.mujoco_kernel`); with the numpy kernel, a
+        forward difference from one batched evaluation of ``ny + 1`` states."""
+        if self.mj is not None:
+            return self._jac_mujoco(t, y)
         h = np.sqrt(np.finfo(float).eps) * np.maximum(np.abs(y), scale)
         ys = np.repeat(y[None], self.ny + 1, axis=0)
         ys[np.arange(1, self.ny + 1), np.arange(self.ny)] += h
         f = self.derivatives(t, ys)[0]
         return np.asarray(((f[1:] - f[0]) / h[:, None]).T)
 
-    def gimbal(self, t: float, y: FloatArray) -> float:
-        """Positive while every middle hinge is clear of the gimbal limit."""
-        if self.hy.size == 0:
-            return 1.0
-        return GIMBAL_LIMIT_RAD - float(np.max(np.abs(y[7 + self.hy])))
+    def _jac_mujoco(self, t: float, y: FloatArray) -> FloatArray:
+        mj = self.mj
+        assert mj is not None
+        tr = self.tree
+        nd = tr.nd
+        self._rhs_mujoco(t, y)
+        a = mj.inverse_mass_columns()  # (3 + nd, nd)
+        q = y[:4] / math.sqrt(float(y[:4] @ y[:4]))
+        q0, q1, q2, q3 = q
+        wr = y[4:7] + self.omega * np.array([2.0 * (q1 * q2 + q0 * q3),
+                                             q0 * q0 - q1 * q1 + q2 * q2 - q3 * q3,
+                                             2.0 * (q2 * q3 - q0 * q1)])
+        jm = np.zeros((self.ny, self.ny))
+        wx, wy, wz = wr
+        jm[:4, :4] = 0.5 * np.array([[0.0, -wx, -wy, -wz], [wx, 0.0, wz, -wy],
+                                     [wy, -wz, 0.0, wx], [wz, wy, -wx, 0.0]])
+        jm[:4, 4:7] = 0.5 * np.array([[-q1, -q2, -q3], [q0, -q3, q2], [q3, q0, -q1],
+                                      [-q2, q1, q0]])
+        rows = np.r_[4:7, 7 + nd:self.ny]
+        jm[rows, 7:7 + nd] = -a * tr.kf
+        jm[rows, 7 + nd:] = -a * tr.cf
+        jm[7:7 + nd, 7 + nd:] = np.eye(nd)
+        return jm
+
 
 
 def simulate(
@@ -1261,6 +1377,7 @@ def simulate(
     rtol: float = DEFAULT_RTOL,
     atol: float = DEFAULT_ATOL,
     method: str = DEFAULT_METHOD,
+    kernel: str = DEFAULT_KERNEL,
     max_segment_s: float | None = None,
     max_samples: int = 5_000_000,
     progress: Callable[[float], None] | None = None,
@@ -1289,6 +1406,11 @@ def simulate(
         body. ``()``: no external load.
     rtol, atol, method
         Integrator settings (``atol`` is dimensionless, module docstring).
+    kernel
+        What evaluates the accelerations of the integrator's states: ``"mujoco"`` (MuJoCo,
+        :mod:`orbitwright.physics.mujoco_kernel`) or ``"kane"`` (this module's numpy kernel);
+        the two solve the same equations and are cross-checked in the tests. Outputs (mass
+        matrix, momentum, Jacobi integral) always come from this module's kernel.
     max_segment_s, progress, should_stop
         As in :func:`orbitwright.physics.dynamics.simulate`.
     max_samples
@@ -1309,6 +1431,8 @@ def simulate(
             raise ValueError(f"{name} must be positive and finite, got {v!r}")
     if max_segment_s is not None and not (math.isfinite(max_segment_s) and max_segment_s > 0.0):
         raise ValueError(f"max_segment_s must be positive and finite, got {max_segment_s!r}")
+    if kernel not in KERNELS:
+        raise ValueError(f"kernel must be one of {', '.join(KERNELS)}, got {kernel!r}")
     names = [m.name for m in torques]
     if len(set(names)) != len(names):
         raise ValueError(f"torque model names must be unique, got {names}")
@@ -1366,24 +1490,21 @@ def simulate(
         t_sel = times[pos:stop]
         pos = int(stop)
         t_eval = t_sel if t_sel.size and t_sel[-1] == it.t1 else np.append(t_sel, it.t1)
-        sg = _Segment(it, omega, torques)
+        sg = _Segment(it, omega, torques, kernel)
         tr = it.tree
         scale = _state_scale(tr, omega)
         y[:4] /= np.linalg.norm(y[:4])
-        def events(t: float, yy: FloatArray, sg: _Segment = sg) -> float:
-            return sg.gimbal(t, yy)
-
-        setattr(events, "terminal", True)  # noqa: B010 - solve_ivp reads the attribute
         kwargs: dict[str, object] = {}
         if implicit:
             kwargs["jac"] = lambda t, yy, sg=sg, scale=scale: sg.jac(t, yy, scale)
-        sol = solve_ivp(sg.rhs, (it.t0, it.t1), y, method=method, t_eval=t_eval, rtol=rtol,
-                        atol=atol * scale, events=events if sg.hy.size else None, **kwargs)
+        try:
+            sol = solve_ivp(sg.rhs, (it.t0, it.t1), y, method=method, t_eval=t_eval,
+                            rtol=rtol, atol=atol * scale, **kwargs)
+        except _GimbalLimit as e:
+            raise RuntimeError(f"at t = {e.t_s:.6g} s a joint's middle hinge (y) reached "
+                               f"{math.degrees(GIMBAL_LIMIT_RAD):g}°, where the three-hinge "
+                               "joint is singular") from None
         nfev += sg.nfev
-        if sol.status == 1:
-            raise RuntimeError(f"at t = {float(sol.t_events[0][0]):.6g} s a joint's middle "
-                               f"hinge (y) reached {math.degrees(GIMBAL_LIMIT_RAD):g}°, where "
-                               "the three-hinge joint is singular")
         if not sol.success:
             raise RuntimeError(f"integration failed at t = {it.t0:.6g} s: {sol.message}")
         y = sol.y[:, -1].copy()
@@ -1424,6 +1545,7 @@ def simulate(
         rtol=rtol,
         atol=atol,
         rhs_evaluations=nfev,
+        kernel=kernel,
     )
 
 

@@ -27,7 +27,7 @@ def _prepare(req: SimulateRequest, synchronous: bool) -> simulation.Prepared:
     try:
         return simulation.prepare(
             req.plan, model=o.model, torques=tuple(o.torques), t_end_s=o.t_end_s,
-            sample_s=o.sample_s, synchronous=synchronous,
+            sample_s=o.sample_s, kernel=o.kernel, synchronous=synchronous,
         )
     except SequenceError as exc:
         raise sequence_error(exc, ("body", "plan")) from exc

@@ -1,0 +1,194 @@
+"""MuJoCo as the dynamic engine's kernel (orbitwright.physics.mujoco_kernel) against the
+engine's own numpy kernel (Kane's equations, orbitwright.physics.multibody).
+
+The two are written independently — MuJoCo's composite-rigid-body algorithm and recursive
+Newton-Euler in C, the numpy kernel's partial velocities — so agreement of the accelerations of
+arbitrary states to rounding (1e-9 relative, against ~1e-12 seen) checks both. Trees where the
+depth-first order of MuJoCo differs from the engine's breadth-first order, slides, locked
+coordinates, moving setpoints, gravity on and off and a base torque are covered; then whole
+runs of the two kernels, and the Jacobian the implicit methods get.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from orbitwright.physics import mass_properties as mp
+from orbitwright.physics import multibody as mb
+from orbitwright.physics.torques import GravityGradient, TorqueContext
+
+from tests.backend.physics.helpers import OMEGA_1000_KM
+
+OM = OMEGA_1000_KM
+PERIOD = 2.0 * math.pi / OM
+INF = math.inf
+
+
+def _branched(soften: float = 1.0) -> tuple[dict[str, mp.Body], dict[str, mb.Joint]]:
+    """base → a, b; a → c; b → d (a tree whose depth-first and breadth-first orders differ),
+    with rods, boxes and a plate, tilted attachment axes and one locked twist; ``soften``
+    divides every stiffness and damping."""
+    initial: dict[str, mp.Body] = {
+        "base": mp.box(8.0e3, [0.3, -0.2, 0.1], [6.0, 9.0, 4.0]),
+        "a": mp.Rod(400.0, np.array([0.0, 4.5, 0.0]), np.array([0.0, 24.5, 3.0])),
+        "b": mp.box(300.0, [0.0, -10.0, 1.0], [2.0, 8.0, 1.0]),
+        "c": mp.plate(150.0, [0.0, 30.0, 4.0], [6.0, 6.0]),
+        "d": mp.box(90.0, [1.0, -18.0, 2.0], [1.0, 4.0, 1.0]),
+    }
+    joints = {
+        "a": mb.Joint(mb.BASE, np.array([0.0, 4.5, 0.0]), np.array([0.0, 1.0, 0.15]),
+                      np.array([2.0, 30.0, 40.0, INF]), np.array([0.5, 2.0, 1.0, 0.0])),
+        "b": mb.Joint(mb.BASE, np.array([0.0, -5.0, 0.5]), np.array([0.2, -1.0, 0.0]),
+                      np.array([1.0, 25.0, 25.0, 10.0]), np.array([0.0, 0.0, 3.0, 1.0])),
+        "c": mb.Joint("a", np.array([0.0, 27.0, 3.0]), np.array([0.0, 1.0, 0.0]),
+                      np.array([INF, 15.0, 15.0, 15.0]), np.array([0.0, 1.0, 1.0, 1.0])),
+        "d": mb.Joint("b", np.array([0.5, -15.0, 1.5]), np.array([0.0, -1.0, 0.0]),
+                      np.array([3.0, 5.0, 5.0, 5.0])),
+    }
+    joints = {k: mb.Joint(j.parent, j.anchor_m, j.axis, j.stiffness / soften,
+                          j.damping / soften) for k, j in joints.items()}
+    return initial, joints
+
+
+def _chain(n: int = 6) -> tuple[dict[str, mp.Body], dict[str, mb.Joint]]:
+    initial: dict[str, mp.Body] = {"base": mp.box(5.0e3, [0.0, 0.0, 0.0], [6.0, 8.0, 4.0])}
+    joints: dict[str, mb.Joint] = {}
+    for i in range(n):
+        z0 = 2.0 + 10.0 * i
+        initial[f"s{i}"] = mp.box(200.0, [1.0, 0.5, z0 + 5.0], [2.0, 3.0, 10.0])
+        joints[f"s{i}"] = mb.Joint(mb.BASE if i == 0 else f"s{i - 1}", np.array([0.0, 0.0, z0]),
+                                   np.array([0.3, 0.0, 1.0]), np.full(4, 8.0), np.full(4, 0.5))
+    return initial, joints
+
+
+def _segments(initial: dict[str, mp.Body], joints: dict[str, mb.Joint],
+              models: list[GravityGradient] | list[object], moving: bool = False
+              ) -> tuple[mb._Segment, mb._Segment]:
+    seq = mb.MultibodySequence(initial, joints, [])
+    seg = next(i for i in mb._plan(seq, 1000.0) if isinstance(i, mb._Seg))
+    if moving:  # setpoints that drift: the springs pull towards a moving target
+        rng = np.random.default_rng(7)
+        seg = mb._Seg(seg.t0, seg.t1, seg.step_index, seg.step_start_s, seg.tree,
+                      np.where(seg.tree.free, rng.normal(0.0, 0.1, seg.ref0.shape), 0.0),
+                      np.where(seg.tree.free, rng.normal(0.0, 1e-3, seg.ref0.shape), 0.0))
+    return (mb._Segment(seg, OM, models, "kane"),  # type: ignore[arg-type]
+            mb._Segment(seg, OM, models, "mujoco"))  # type: ignore[arg-type]
+
+
+def _random_state(rng: np.random.Generator, sg: mb._Segment) -> np.ndarray:
+    nd = sg.tree.nd
+    y = np.zeros(sg.ny)
+    q = rng.normal(size=4)
+    y[:4] = q / np.linalg.norm(q)
+    y[4:7] = rng.normal(0.0, 2e-3, 3)
+    y[7:7 + nd] = rng.normal(0.0, 0.3, nd)
+    y[7:7 + nd][sg.tree.dof_kind == 0] *= 5.0  # slides in metres
+    y[7 + nd:] = rng.normal(0.0, 0.02, nd)
+    return y
+
+
+class _BaseTorque:
+    """A torque that depends on the attitude, the rate and the mass properties it is given —
+    what the non-gravity models get on the base body."""
+
+    name = "test_torque"
+
+    def torque(self, t_s: float, c_bl: np.ndarray, omega_b: np.ndarray,
+               ctx: TorqueContext) -> np.ndarray:
+        return (1e-3 * c_bl[:, 0] + 0.5 * omega_b
+                + 1e-9 * (ctx.inertia_kg_m2 @ np.array([1.0, 2.0, 3.0]))
+                + 1e-4 * ctx.cg_m + 1e-6 * math.sin(ctx.orbit_angle_rad))
+
+
+@pytest.mark.parametrize("tree", ["branched", "chain"])
+@pytest.mark.parametrize("load", ["gravity", "none", "gravity+base torque"])
+@pytest.mark.parametrize("moving", [False, True])
+def test_mujoco_and_the_numpy_kernel_give_the_same_accelerations(tree: str, load: str,
+                                                                 moving: bool) -> None:
+    initial, joints = _branched() if tree == "branched" else _chain()
+    models: list[object] = {"gravity": [GravityGradient()], "none": [],
+                            "gravity+base torque": [GravityGradient(), _BaseTorque()]}[load]
+    kane, mj = _segments(initial, joints, models, moving)
+    rng = np.random.default_rng(3)
+    for _ in range(5):
+        y = _random_state(rng, kane)
+        t = float(rng.uniform(0.0, 500.0))
+        fk, fm = kane.rhs(t, y), mj.rhs(t, y)
+        scale = np.max(np.abs(fk[4:]))
+        assert scale > 0.0
+        assert np.max(np.abs(fk - fm)) <= 1e-9 * max(scale, float(np.max(np.abs(fk))))
+
+
+def test_the_branched_tree_orders_differ_between_the_engines() -> None:
+    """The case above is not trivially in order: MuJoCo numbers the bodies depth first."""
+    initial, joints = _branched()
+    tree = mb.MultibodySequence(initial, joints, [])._initial_tree
+    k = tree.mujoco()
+    assert tree.ids == ("a", "b", "c", "d")
+    assert list(k.body_id) == [1, 2, 4, 3, 5]
+    assert not isinstance(k._qsel, slice)
+
+
+def test_the_stiff_part_of_the_jacobian_is_the_finite_difference_one_at_rest() -> None:
+    """At rest with the joints at their setpoints the terms left out of the MuJoCo Jacobian
+    (gyroscopic, the change of M with the coordinates) vanish, and the joint blocks must equal
+    the numpy kernel's forward-difference Jacobian; the quaternion blocks are exact."""
+    initial, joints = _branched()
+    kane, mj = _segments(initial, joints, [])
+    y = np.zeros(kane.ny)
+    y[:4] = [math.cos(0.2), 0.0, math.sin(0.2), 0.0]
+    scale = mb._state_scale(kane.tree, OM)
+    jk, jm = kane.jac(0.0, y, scale), mj.jac(0.0, y, scale)
+    nd = kane.tree.nd
+    rows = np.r_[4:7, 7 + nd:kane.ny]
+    for cols in (slice(7, 7 + nd), slice(7 + nd, kane.ny)):
+        a, b = jk[rows][:, cols], jm[rows][:, cols]
+        assert np.max(np.abs(a - b)) < 1e-6 * np.max(np.abs(a))
+    assert np.max(np.abs(jk[:4, 4:7] - jm[:4, 4:7])) < 1e-7
+    assert np.array_equal(jm[7:7 + nd, 7 + nd:], np.eye(nd))
+
+
+def test_whole_runs_of_the_two_kernels_agree() -> None:
+    """20 minutes of the branched tree (joints softened 25 times: modes 4-120 Ω), damped,
+    started off its setpoints under gravity gradient: the attitude and every joint coordinate
+    agree to 1e-7 rad between the kernels (integrator tolerance rtol 1e-9: the two runs take
+    different steps)."""
+    initial, joints = _branched(25.0)
+    seq = mb.MultibodySequence(initial, joints, [])
+    kw = {"orbit_rate_rad_s": OM, "t_end_s": 1200.0, "sample_s": 60.0,
+          "initial_angles_rad": np.radians([3.0, 8.0, -2.0]),
+          "initial_joints": {"b": ([0.5, 0.1, -0.05, 0.2], [0.0, 0.0, 1e-3, 0.0]),
+                             "c": ([0.0, 0.2, 0.1, -0.1], [0.0, 0.0, 0.0, 0.0])}}
+    rk = mb.simulate(seq, kernel="kane", **kw)  # type: ignore[arg-type]
+    rm = mb.simulate(seq, kernel="mujoco", **kw)  # type: ignore[arg-type]
+    assert rm.kernel == "mujoco" and rk.kernel == "kane"
+    assert np.max(np.abs(rk.angles_rad - rm.angles_rad)) < 1e-7
+    for key in rk.joint_ids:
+        assert np.max(np.abs(rk.joint_rotation_rad[key] - rm.joint_rotation_rad[key])) < 1e-7
+        assert np.nanmax(np.abs(rk.joint_translation_m[key] - rm.joint_translation_m[key])) \
+            < 1e-6
+    # and the motion is not trivial: the joints swing by more than 0.05 rad
+    assert max(np.max(np.abs(v)) for v in rm.joint_deflection_rad.values()) > 0.05
+
+
+def test_an_unknown_kernel_is_refused() -> None:
+    initial, joints = _chain(1)
+    seq = mb.MultibodySequence(initial, joints, [])
+    with pytest.raises(ValueError, match="kernel must be one of mujoco, kane"):
+        mb.simulate(seq, orbit_rate_rad_s=OM, t_end_s=10.0, sample_s=1.0, kernel="ode")
+
+
+@pytest.mark.parametrize("kernel", mb.KERNELS)
+def test_a_middle_hinge_driven_to_the_gimbal_limit_stops_the_run(kernel: str) -> None:
+    """A hinge y started at 84° and turning at 0.1 rad/s passes 85° within a second: the run
+    stops there with the time, not somewhere near 90° where the joint is singular."""
+    initial, joints = _chain(1)
+    seq = mb.MultibodySequence(initial, joints, [])
+    with pytest.raises(RuntimeError, match=r"middle hinge \(y\) reached 85°") as err:
+        mb.simulate(seq, orbit_rate_rad_s=OM, t_end_s=600.0, sample_s=10.0, kernel=kernel,
+                    initial_joints={"s0": ([0.0, 0.0, math.radians(84.0), 0.0],
+                                           [0.0, 0.0, 0.1, 0.0])})
+    t_stop = float(str(err.value).split("t = ")[1].split(" s")[0])
+    assert 0.0 < t_stop < 1.0
