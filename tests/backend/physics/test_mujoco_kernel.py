@@ -68,11 +68,13 @@ def _segments(initial: dict[str, mp.Body], joints: dict[str, mb.Joint],
               ) -> tuple[mb._Segment, mb._Segment]:
     seq = mb.MultibodySequence(initial, joints, [])
     seg = next(i for i in mb._plan(seq, 1000.0) if isinstance(i, mb._Seg))
-    if moving:  # setpoints that drift: the springs pull towards a moving target
+    if moving:  # setpoints that drift: the springs pull towards a moving target, and the
+        # locked coordinates are driven (prescribed values and rates)
         rng = np.random.default_rng(7)
+        parts = np.arange(seg.tree.nb)[:, None] > 0
         seg = mb._Seg(seg.t0, seg.t1, seg.step_index, seg.step_start_s, seg.tree,
-                      np.where(seg.tree.free, rng.normal(0.0, 0.1, seg.ref0.shape), 0.0),
-                      np.where(seg.tree.free, rng.normal(0.0, 1e-3, seg.ref0.shape), 0.0))
+                      np.where(parts, rng.normal(0.0, 0.1, seg.ref0.shape), 0.0),
+                      np.where(parts, rng.normal(0.0, 1e-3, seg.ref0.shape), 0.0))
     return (mb._Segment(seg, OM, models, "kane"),  # type: ignore[arg-type]
             mb._Segment(seg, OM, models, "mujoco"))  # type: ignore[arg-type]
 
@@ -111,6 +113,8 @@ def test_mujoco_and_the_numpy_kernel_give_the_same_accelerations(tree: str, load
     models: list[object] = {"gravity": [GravityGradient()], "none": [],
                             "gravity+base torque": [GravityGradient(), _BaseTorque()]}[load]
     kane, mj = _segments(initial, joints, models, moving)
+    if moving and tree == "branched":
+        assert kane.kt is not kane.tree and kane.kt.drv_pos.size == 2  # a's twist, c's slide
     rng = np.random.default_rng(3)
     for _ in range(5):
         y = _random_state(rng, kane)

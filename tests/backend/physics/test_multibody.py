@@ -259,8 +259,6 @@ def test_an_attached_part_joins_at_rest_and_a_removed_one_leaves() -> None:
      ("steps", 0, "actions", 0, "path_m", 1), "along its joint axis"),
     ([mb.Step("s", (cs.Move("mast", np.array([[0.0, 0, 9.0], [0.0, 0, 10.0]]), 0.1),))],
      ("steps", 0, "actions", 0, "path_m", 0), "must start where"),
-    ([mb.Step("s", (cs.Rotate("mast", np.array([0.0, 0, 1]), np.zeros(3), 0.1, 0.01),))],
-     ("steps", 0, "actions", 0, "axis"), "locked"),
     ([mb.Step("s", (cs.Rotate("mast", np.array([1.0, 1, 0]), np.zeros(3), 0.1, 0.01),))],
      ("steps", 0, "actions", 0, "axis"), "hinge axes"),
     ([mb.Step("s", (cs.Rotate("mast", np.array([1.0, 0, 0]), np.array([0.0, 5, 0]), 0.1,
@@ -350,3 +348,92 @@ def test_a_rotation_about_a_hinge_axis_drives_the_hinge_setpoint() -> None:
     assert np.all(r.rates_inertial_rad_s[moving][1:, 1] < 0.0)  # reaction of the base
     h = r.total_momentum_inertial_kg_m2_s
     assert np.max(np.abs(h)) < 1e-9 * 6.7e6 * OM  # torque-free, started at rest: stays zero
+
+
+# -- prescribed motion of locked coordinates --------------------------------------------------
+
+
+def _arms(locked: bool) -> tuple[dict[str, mp.Body], dict[str, mb.Joint]]:
+    """Paper Fig. 13: a base with two 2 t arms on its sides, on joints whose coordinates are
+    all locked (a rigid drive), and a 500 kg carriage on a locked slide along x."""
+    initial: dict[str, mp.Body] = {
+        "base": mp.box(2.0e4, [0.0, 0.0, 0.0], [10.0, 40.0, 10.0]),
+        "arm_n": mp.box(2000.0, [0.0, 20.0, 15.0], [2.0, 2.0, 30.0]),
+        "arm_s": mp.box(2000.0, [0.0, -20.0, 15.0], [2.0, 2.0, 30.0]),
+        "cart": mp.PointMass(500.0, np.array([5.0, 0.0, -5.0])),
+    }
+    k = np.full(4, INF) if locked else np.array([INF, INF, 1e7, INF])
+    c = np.array([0.0, 0.0, 0.0 if locked else 2.5e6, 0.0])
+    joints = {
+        "arm_n": mb.Joint(mb.BASE, np.array([0.0, 20.0, 0.0]), np.array([0.0, 1.0, 0.0]), k, c),
+        "arm_s": mb.Joint(mb.BASE, np.array([0.0, -20.0, 0.0]), np.array([0.0, -1.0, 0.0]), k,
+                          c),
+        "cart": mb.Joint(mb.BASE, np.array([5.0, 0.0, -5.0]), np.array([1.0, 0.0, 0.0]),
+                         np.full(4, INF)),
+    }
+    return initial, joints
+
+
+def _arm_steps(step: type) -> list:  # type: ignore[type-arg]
+    y = np.array([0.0, 1.0, 0.0])
+    slew = (cs.Rotate("arm_n", y, np.array([0.0, 20.0, 0.0]), math.radians(90.0),
+                      math.radians(0.1)),
+            cs.Rotate("arm_s", y, np.array([0.0, -20.0, 0.0]), math.radians(90.0),
+                      math.radians(0.1)),
+            cs.Move("cart", np.array([[5.0, 0.0, -5.0], [25.0, 0.0, -5.0], [15.0, 0.0, -5.0]]),
+                    0.05))
+    return [step("slew", slew), step("rest", (cs.Wait(1200.0),))]
+
+
+@pytest.mark.parametrize("kernel", mb.KERNELS)
+def test_locked_joints_driven_by_the_plan_move_as_the_kinematic_engine_prescribes(
+        kernel: str) -> None:
+    """Two arms slewing 90° at 0.1°/s on locked hinges and a carriage carried out and back on
+    a locked slide (paper §III.D, Fig. 13) are prescribed motions: the dynamic engine, with
+    them among its kinematics but not among its generalised speeds, must reproduce the
+    kinematic engine (paper eqs. (18)-(22)) running the same actions on the same parts —
+    an independent formulation (I(t), h(t) about the system CG) — to the integrators'
+    tolerances, under gravity gradient, over the 900 s slew and 20 minutes after."""
+    initial, joints = _arms(locked=True)
+    seq = mb.MultibodySequence(initial, joints, _arm_steps(mb.Step))
+    assert seq.t_end_s == pytest.approx(2100.0)
+    r = mb.simulate(seq, orbit_rate_rad_s=OM, t_end_s=seq.t_end_s, sample_s=30.0,
+                    initial_angles_rad=ANGLES, initial_rates_rad_s=RATES, kernel=kernel)
+    rk = rigid_simulate(cs.ConstructionSequence(initial, _arm_steps(cs.Step)),
+                        orbit_rate_rad_s=OM, t_end_s=seq.t_end_s, sample_s=30.0,
+                        initial_angles_rad=ANGLES, initial_rates_rad_s=RATES,
+                        model="kinematic", rtol=1e-11)
+    # the slew turns the base by a visible amount, so the comparison means something
+    assert np.max(np.abs(rk.angles_rad[:, 1] - rk.angles_rad[0, 1])) > math.radians(1.0)
+    assert np.max(np.abs(r.angles_rad - rk.angles_rad)) < 1e-7
+    assert np.max(np.abs(r.inertia_kg_m2 - rk.inertia_kg_m2)) < 1e-9 * np.max(
+        np.abs(rk.inertia_kg_m2))
+    h_scale = float(np.max(np.abs(rk.relative_momentum_kg_m2_s)))
+    assert h_scale > 0.0
+    assert np.max(np.abs(r.relative_momentum_kg_m2_s - rk.relative_momentum_kg_m2_s)) \
+        < 1e-6 * h_scale
+    beta = r.joint_rotation_rad["arm_n"][:, 1]
+    assert beta[-1] == pytest.approx(math.radians(90.0), abs=1e-12)
+    assert np.all(r.joint_deflection_rad["arm_n"] == 0.0)
+    # Jacobi: undefined while the drives move, defined (and constant) once they stop
+    jac = r.jacobi_kg_m2_s2
+    assert np.all(np.isnan(jac[r.t_s < 899.0])) and np.all(np.isfinite(jac[r.t_s > 901.0]))
+    rest = jac[r.t_s > 901.0]
+    assert np.max(np.abs(rest - rest[0])) < 1e-8 * abs(rest[0])
+
+
+def test_a_prescribed_slew_with_compliant_hinges_follows_its_drive() -> None:
+    """The same slew on a stiff, well damped hinge y (1e7 N·m/rad, half-critical: free, so a
+    generalised speed) stays close to the locked one — compliance is the only difference:
+    the base attitude within 1e-5 rad, the arm within 1e-4 rad of its drive."""
+    rs = []
+    for locked in (True, False):
+        initial, joints = _arms(locked)
+        seq = mb.MultibodySequence(initial, joints, _arm_steps(mb.Step))
+        rs.append(mb.simulate(seq, orbit_rate_rad_s=OM, t_end_s=1000.0, sample_s=50.0,
+                              initial_angles_rad=ANGLES, torques=()))
+    assert np.max(np.abs(rs[0].angles_rad - rs[1].angles_rad)) < 1e-5
+    assert 0.0 < np.max(np.abs(rs[1].joint_deflection_rad["arm_n"])) < 1e-4
+    assert np.max(np.abs(rs[0].total_momentum_inertial_kg_m2_s
+                         - rs[0].total_momentum_inertial_kg_m2_s[0])) < 1e-9 * np.max(
+        np.abs(rs[0].total_momentum_inertial_kg_m2_s[0]))

@@ -260,7 +260,8 @@ class SimulationOptions(_In):
         "steps drive I(t) and h(t) (paper eqs. 18-22); dynamic: components with a joint hang "
         "on compliant joints (springs and dampers, paper §III.E) with gravity gradient on "
         "every body; moves along a joint axis and rotations about a hinge drive the joints' "
-        "setpoints, other motions are refused.",
+        "setpoints (a locked coordinate follows its drive exactly: a prescribed motion), "
+        "other motions are refused.",
     )
     torques: list[str] = Field(["gravity_gradient"], max_length=10,
                                description="External torques; [] is torque-free.")

@@ -75,7 +75,7 @@ def _fmt(v: Sequence[float] | FloatArray) -> str:
 
 
 class MujocoKernel:
-    """Forward dynamics of one assembly (the bodies and free joint coordinates of a step).
+    r"""Forward dynamics of one assembly (the bodies and free joint coordinates of a step).
 
     Parameters
     ----------
@@ -88,13 +88,21 @@ class MujocoKernel:
     anchor_m, axis
         ``(nb, 3)`` each part's joint anchor and attachment (slide) axis, reference coordinates.
     dof_body, dof_kind
-        ``(nd,)`` the free joint coordinates in the engine's order: body index and kind (0
-        slide, 1-3 hinge x, y, z).
+        ``(nd,)`` the joint coordinates of the kinematics in the engine's order: body index
+        and kind (0 slide, 1-3 hinge x, y, z).
+    prescribed
+        Indices into those of the coordinates whose motion is prescribed (a locked joint
+        driven along its setpoint): their accelerations are zero (setpoints are linear in
+        time) and the others' are solved from the partitioned equations
+        :math:`\mathbf M_{gg}\dot{\mathbf u}_g = \mathbf f_g` (Kane's equations of the
+        generalised speeds only; the prescribed ones' reactions drop out). Empty: every
+        coordinate is free and MuJoCo's own solve is used.
     """
 
     def __init__(self, parent: IntArray, mass_kg: FloatArray, cg_m: FloatArray,
                  inertia_kg_m2: FloatArray, anchor_m: FloatArray, axis: FloatArray,
-                 dof_body: IntArray, dof_kind: IntArray) -> None:
+                 dof_body: IntArray, dof_kind: IntArray,
+                 prescribed: IntArray | None = None) -> None:
         nb = int(mass_kg.shape[0])
         self.nb = nb
         self.nd = int(dof_body.shape[0])
@@ -129,7 +137,23 @@ class MujocoKernel:
         jid = [m.joint(f"d{d}").id for d in range(self.nd)]
         self.qadr = np.array([m.jnt_qposadr[j] for j in jid], dtype=np.int64)
         self.vadr = np.array([m.jnt_dofadr[j] for j in jid], dtype=np.int64)
-        self.rows = np.concatenate([[3, 4, 5], self.vadr]).astype(np.int64)
+        drv = np.zeros(self.nd, dtype=bool)
+        if prescribed is not None:
+            drv[np.asarray(prescribed, dtype=np.int64)] = True
+        self.prescribed = bool(drv.any())
+        self.vadr_gen = self.vadr[~drv]
+        self.rows = np.concatenate([[3, 4, 5], self.vadr_gen]).astype(np.int64)
+        # with prescribed coordinates: the generalised dofs of MuJoCo (its base's six and the
+        # free joints), and where the engine's rows and free columns sit among them
+        keep = np.ones(m.nv, dtype=bool)
+        keep[self.vadr[drv]] = False
+        self._keep = np.flatnonzero(keep)
+        pos = np.full(m.nv, -1, dtype=np.int64)
+        pos[self._keep] = np.arange(self._keep.size)
+        self._rows_g = pos[self.rows]
+        self._cols_g = pos[self.vadr_gen]
+        self._full = np.zeros((m.nv, m.nv))
+        self._mgg: FloatArray | None = None
         for i in range(nb):
             b = int(self.body_id[i])
             w, v = np.linalg.eigh(0.5 * (inertia_kg_m2[i] + inertia_kg_m2[i].T))
@@ -158,9 +182,11 @@ class MujocoKernel:
         self._vsel = self._select(self.vadr)
         self.total_mass = float(np.sum(mass_kg))
         self.root = int(self.body_id[0])
-        self._unit = np.zeros((self.nd, m.nv))
-        self._unit[np.arange(self.nd), self.vadr] = 1.0
-        self._minv = np.zeros((self.nd, m.nv))
+        ng = int(self.vadr_gen.size)
+        self._unit = np.zeros((ng, m.nv))
+        self._unit[np.arange(ng), self.vadr_gen] = 1.0
+        self._minv = np.zeros((ng, m.nv))
+        self._vsel_gen = self._select(self.vadr_gen)
 
     @staticmethod
     def _select(adr: IntArray) -> slice | IntArray:
@@ -209,19 +235,29 @@ class MujocoKernel:
                       base_torque_body: FloatArray | None = None) -> FloatArray:
         """``(3 + nd,)`` :math:`\\dot{\\mathbf u} = [\\dot{\\boldsymbol\\omega}_0,
         \\ddot{\\boldsymbol\\eta}]` of the state set by :meth:`position`, with
-        ``joint_force (nd,)`` the generalised forces of the springs and dampers and
-        ``base_torque_body`` an extra torque on the base body (base axes)."""
+        ``joint_force`` the generalised forces of the springs and dampers on the free
+        coordinates and ``base_torque_body`` an extra torque on the base body (base axes)."""
         m, d = self.model, self.data
         if base_torque_body is not None:
             d.xfrc_applied[self.root, 3:] += d.xmat[self.root].reshape(3, 3) @ base_torque_body
-        d.qfrc_applied[self._vsel] = joint_force
+        d.qfrc_applied[self._vsel_gen] = joint_force
         mujoco.mj_forwardSkip(m, d, _SKIP_POS, 0)
-        return np.asarray(d.qacc[self.rows])
+        if not self.prescribed:
+            self._mgg = None
+            return np.asarray(d.qacc[self.rows])
+        mujoco.mj_fullM(m, d, self._full)
+        keep = self._keep
+        self._mgg = self._full[np.ix_(keep, keep)]
+        acc = np.linalg.solve(self._mgg, d.qfrc_smooth[keep])
+        return np.asarray(acc[self._rows_g])
 
     def inverse_mass_columns(self) -> FloatArray:
         """``(3 + nd, nd)``: the columns of :math:`\\mathbf M^{-1}` of the joint coordinates,
         rows :math:`[\\boldsymbol\\omega_0, \\dot{\\boldsymbol\\eta}]`, for the state of the
         last :meth:`accelerations` call (the mass matrix MuJoCo factorised there)."""
+        if self._mgg is not None:
+            inv = np.linalg.inv(self._mgg)
+            return np.asarray(inv[np.ix_(self._rows_g, self._cols_g)])
         mujoco.mj_solveM(self.model, self.data, self._minv, self._unit)
         return np.asarray(self._minv[:, self.rows].T)
 

@@ -31,7 +31,9 @@ the generalised force is :math:`-K(\eta - \eta_r) - C(\dot\eta - \dot\eta_r)` (N
 setpoint is zero unless the plan moves the part along its joint: a ``move`` along the
 attachment axis drives :math:`s_r(t)`, a ``rotate`` about a hinge axis drives that
 :math:`\beta_r(t)` (the paper's appendages that "extend vertically with a given speed"). An
-infinite stiffness **locks** a coordinate (it stays at its setpoint, which may not move).
+infinite stiffness **locks** a coordinate: it *is* its setpoint, so a move or rotation of a
+locked coordinate is a prescribed motion (a rigid drive: the robot-arm slew of paper Fig. 13)
+whose rate and position enter the kinematics but which is no generalised speed (below).
 
 *Reference coordinates.* Every body is described in the structure frame as it is when every
 joint coordinate is zero; for the structure at t = 0 that is the plan's geometry. Body
@@ -49,7 +51,11 @@ eq. (17), :math:`\sum m_i\boldsymbol\rho_i = 0` with :math:`\boldsymbol\rho_i` t
 attitude (scalar-first quaternion of :math:`C_{BL}`, as in :mod:`~orbitwright.physics.dynamics`)
 and the free joint coordinates :math:`\boldsymbol\eta`. The generalised speeds are
 :math:`\mathbf u = [\boldsymbol\omega_0, \dot{\boldsymbol\eta}]`, with
-:math:`\boldsymbol\omega_0` the base's inertial rate in base axes.
+:math:`\boldsymbol\omega_0` the base's inertial rate in base axes. *Prescribed* coordinates
+(locked ones away from zero or moving) take part in the kinematics below with their setpoints'
+values and rates (constant within a segment, so no acceleration of their own); the equations
+are then the rows and columns of the free coordinates only — Kane's equations with rheonomic
+constraints, whose velocity products carry the prescribed rates (Kane & Levinson 1985, §4.4).
 
 *Velocities.* With :math:`\hat{\mathbf g}_d` the axis of joint coordinate :math:`d` and
 :math:`\mathbf P_d` its pivot (base axes), and :math:`\mathcal A(i)` the coordinates between
@@ -168,9 +174,12 @@ factorised mass matrix (:mod:`~orbitwright.physics.mujoco_kernel`); ``"Radau"`` 
 get the same Jacobian, explicit methods (``"DOP853"``) need none. A middle hinge past
 :data:`GIMBAL_LIMIT_RAD` in any state the integrator tries stops the run. Absolute
 tolerances are scaled per state: quaternion and hinge angles by 1, rates by Ω, slides by the
-structure's radius of gyration (and Ω times it for their rates). The undamped joint frequencies are the square roots of the generalised eigenvalues of
-(K, M) at the setpoints, :func:`joint_frequencies_rad_s`; resolving the fastest one sets
-how many steps a run needs (:meth:`MultibodySequence.implied_steps`).
+structure's radius of gyration (and Ω times it for their rates). The undamped joint
+frequencies are the square roots of the generalised eigenvalues of (K, M) at the setpoints,
+:func:`joint_frequencies_rad_s`; resolving the fastest one sets how many steps a run needs
+(:meth:`MultibodySequence.implied_steps`). Where a prescribed coordinate's rate changes (a
+drive starts or stops) the free speeds jump so that their generalised momenta stay continuous
+(:func:`_prescribed_jump`; at t = 0 the initial rates are those before the first step).
 
 Limits: no joint limits or friction; a joint's geometry (anchor, axis) is fixed in its parent;
 parts do not change shape (``extend`` is refused: use a move along the joint); no contact.
@@ -373,7 +382,8 @@ class _Tree:
     before coordinate d on the way from the base.
     """
 
-    def __init__(self, parts: Mapping[str, _Part]) -> None:
+    def __init__(self, parts: Mapping[str, _Part], driven: BoolArray | None = None) -> None:
+        self._parts = parts
         base = [p.body for p in parts.values() if p.joint is None]
         if not base:
             raise ValueError("the base body needs at least one component without a joint")
@@ -421,6 +431,9 @@ class _Tree:
         self.index = index
         self.free = np.isfinite(self.k)
         self.free[0] = False
+        self.gimbal = self.free[:, 1] & self.free[:, 3]
+        """``(nb,)`` joints that lock at a middle hinge angle of 90° (hinges x and z both free:
+        their axes align there and the mass matrix is singular)."""
         anc_b = np.zeros((nb, nb), dtype=bool)
         for i in range(nb):
             j = i
@@ -429,8 +442,15 @@ class _Tree:
                 if j == 0:
                     break
                 j = int(self.parent[j])
-        flat = np.flatnonzero(self.free.ravel())
+        # the joint coordinates of the kinematics: the free ones and, in a *kinematic* variant
+        # of the tree (:meth:`kinematic`), locked ones whose prescribed setpoint is not zero
+        kin = self.free if driven is None else self.free | driven
+        flat = np.flatnonzero(kin.ravel())
         self.flat = flat
+        gen = self.free.ravel()[flat]
+        self.gen_pos = np.flatnonzero(gen)
+        self.drv_pos = np.flatnonzero(~gen)
+        self.sel = np.concatenate([[0, 1, 2], 3 + self.gen_pos]).astype(np.int64)
         self.dof_body = (flat // 4).astype(np.int64)
         self.dof_kind = (flat % 4).astype(np.int64)
         self.nd = int(flat.size)
@@ -465,6 +485,21 @@ class _Tree:
         self.cf = self.c.ravel()[flat]
         self.any_damping = bool(np.any(self.cf > 0.0))
         self._mujoco: MujocoKernel | None = None
+        self._variants: dict[bytes, _Tree] = {}
+
+    def kinematic(self, driven: BoolArray) -> _Tree:
+        """This assembly with the locked coordinates ``driven (nb, 4)`` among the coordinates of
+        the kinematics (cached): their values and rates are prescribed (``drv_pos`` among
+        ``flat``), and only the free ones (``gen_pos``) are generalised speeds (``sel`` picks
+        their rows of the mass matrix and forces, with the base's three)."""
+        driven = driven & ~self.free
+        driven[0] = False
+        if not driven.any():
+            return self
+        key = driven.tobytes()
+        if key not in self._variants:
+            self._variants[key] = _Tree(self._parts, driven)
+        return self._variants[key]
 
     @staticmethod
     def _parent_of(part: _Part) -> str:
@@ -472,10 +507,11 @@ class _Tree:
         return part.joint.parent
 
     def mujoco(self) -> MujocoKernel:
-        """The assembly as a MuJoCo model (built once per assembly)."""
+        """The assembly as a MuJoCo model (built once per assembly), with a joint for every
+        coordinate of the kinematics and the prescribed ones marked."""
         if self._mujoco is None:
             self._mujoco = MujocoKernel(self.parent, self.mass, self.cg0, self.j0, self.anchor,
-                                        self.axis, self.dof_body, self.dof_kind)
+                                        self.axis, self.dof_body, self.dof_kind, self.drv_pos)
         return self._mujoco
 
 
@@ -768,7 +804,7 @@ class MultibodySequence:
         """Every free coordinate must move some mass, and the mass matrix be positive
         definite; a middle hinge at its setpoint must be clear of the gimbal singularity."""
         for i in range(1, tree.nb):
-            if tree.free[i, 2] and abs(ref[i, 2]) > GIMBAL_LIMIT_RAD:
+            if tree.gimbal[i] and abs(ref[i, 2]) > GIMBAL_LIMIT_RAD:
                 raise SequenceError((*tree.locs[i], "joint"),
                                     "the joint's middle hinge (y) is set past "
                                     f"{math.degrees(GIMBAL_LIMIT_RAD):g}°, where the three "
@@ -891,7 +927,7 @@ class MultibodySequence:
             ref[:, b, kind] = np.interp(knots, kn, vals)
         for i, key in enumerate(tree.ids, start=1):
             setpoints[key] = ref[-1, i].copy()
-            if tree.free[i, 2] and np.any(np.abs(ref[:, i, 2]) > GIMBAL_LIMIT_RAD):
+            if tree.gimbal[i] and np.any(np.abs(ref[:, i, 2]) > GIMBAL_LIMIT_RAD):
                 raise SequenceError((*loc,), f"step {si} turns the middle hinge (y) of "
                                     f"'{key}' past {math.degrees(GIMBAL_LIMIT_RAD):g}°, where "
                                     "the joint's three hinges lock into each other")
@@ -917,11 +953,6 @@ class MultibodySequence:
                       rot: FloatArray, piv: FloatArray, g: FloatArray,
                       here: tuple[str | int, ...]) -> tuple[FloatArray, FloatArray]:
         cid = action.component_id
-        if not tree.free[b, 0]:
-            raise SequenceError((*here, "component_id"),
-                                f"the translation of '{cid}''s joint is locked (stiffness "
-                                "null), so the dynamic model cannot move it; give it a "
-                                "stiffness")
         trans = piv[b] - rot[b] @ tree.anchor[b]
         ref_pt = rot[b] @ part.body.reference_point_m + trans
         path = np.asarray(action.path_m, dtype=float)
@@ -961,11 +992,6 @@ class MultibodySequence:
             raise SequenceError((*here, "axis"),
                                 f"in the dynamic model '{cid}' can only turn about one of its "
                                 f"joint's hinge axes ({axes})")
-        if not tree.free[b, kind]:
-            raise SequenceError((*here, "axis"),
-                                f"the joint's rotation about {'xyz'[kind - 1]} of '{cid}' is "
-                                "locked (stiffness null), so the dynamic model cannot turn it; "
-                                "give it a stiffness")
         off = np.cross(np.asarray(action.pivot_m, dtype=float) - piv[b], a)
         if float(np.linalg.norm(off)) > 1e-6 * max(1.0, float(np.linalg.norm(piv[b]))):
             p = piv[b]
@@ -1174,6 +1200,41 @@ def _switch_state(sw: _Switch, y: FloatArray) -> FloatArray:
     return out
 
 
+def _prescribed_jump(sg: _Segment, y: FloatArray, before: Mapping[str, FloatArray]
+                     ) -> FloatArray:
+    r"""The state after the rates of prescribed coordinates change at the start of segment
+    ``sg`` (a drive starts or stops: ``before`` holds every part's locked-coordinate rates of
+    the segment before). The drives' reactions are impulsive but act on the prescribed
+    coordinates only, so the generalised momenta of the free speeds are continuous:
+    :math:`\mathbf M_{gg}\mathbf u_g^+ + \mathbf M_{gp}\dot{\boldsymbol\eta}_p^+ =
+    \mathbf M_{gg}\mathbf u_g^- + \mathbf M_{gp}\dot{\boldsymbol\eta}_p^-` — for the base's
+    rows the total angular momentum about the system CG, the kinematic engine's rule."""
+    tr, seg = sg.tree, sg.seg
+    old = np.zeros((tr.nb, 4))
+    for i, key in enumerate(tr.ids, start=1):
+        if key in before:
+            old[i] = before[key]
+    new = np.where(tr.free, 0.0, seg.ref_rate)
+    if np.array_equal(old, new):
+        return y
+    kt = tr.kinematic((seg.ref0 != 0.0) | (seg.ref_rate != 0.0) | (old != 0.0))
+    nd = tr.nd
+    eta = seg.ref0.copy()
+    eta.ravel()[tr.flat] = y[7:7 + nd]
+    mm = _rest_matrix(kt, eta)
+    u = np.zeros(kt.n)
+    u[:3] = y[4:7]
+    u[3 + kt.gen_pos] = y[7 + nd:]
+    u[3 + kt.drv_pos] = old.ravel()[kt.flat][kt.drv_pos]
+    sel, drv = kt.sel, 3 + kt.drv_pos
+    p = (mm @ u)[sel] - mm[np.ix_(sel, drv)] @ new.ravel()[kt.flat][kt.drv_pos]
+    ug = np.linalg.solve(mm[np.ix_(sel, sel)], p)
+    out = y.copy()
+    out[4:7] = ug[:3]
+    out[7 + nd:] = ug[3:]
+    return out
+
+
 def _lvlh_columns(q: FloatArray) -> tuple[FloatArray, FloatArray]:
     """Columns y (negative orbit normal) and z (nadir) of :math:`C_{BL}` for ``(K, 4)``
     quaternions (normalised here)."""
@@ -1210,10 +1271,15 @@ class _Segment:
         self.models = list(models)
         t = self.tree
         self.ny = 7 + 2 * t.nd
-        self.hy = np.flatnonzero(t.dof_kind == 2)
+        self.hy = np.flatnonzero((t.dof_kind == 2) & t.gimbal[t.dof_body])
         self.hy_state = 7 + self.hy
         self.nfev = 0
-        self.mj = t.mujoco() if kernel == "mujoco" else None
+        # locked coordinates away from zero or moving: prescribed coordinates of the kinematics
+        self.kt = t.kinematic((seg.ref0 != 0.0) | (seg.ref_rate != 0.0))
+        kt = self.kt
+        self.drv_ref0 = seg.ref0.ravel()[kt.flat][kt.drv_pos]
+        self.drv_rate = seg.ref_rate.ravel()[kt.flat][kt.drv_pos]
+        self.mj = kt.mujoco() if kernel == "mujoco" else None
         self.ref0f = seg.ref0.ravel()[t.flat]
         self.ratef = seg.ref_rate.ravel()[t.flat]
         # the springs and dampers: -K(η - η_r0 - η̇_r (t - t0)) - C(η̇ - η̇_r)
@@ -1229,6 +1295,27 @@ class _Segment:
         eta.reshape(ef.shape[0], -1)[:, tr.flat] = ef
         return eta, ref
 
+    def kinematic_rates(self, df: FloatArray) -> FloatArray:
+        """``(K, nd_kin)`` the rates of every coordinate of the kinematics from those of the
+        free ones ``df (K, nd)``: the prescribed ones move at their setpoints' rates."""
+        kt = self.kt
+        if kt is self.tree:
+            return df
+        out = np.empty((df.shape[0], kt.nd))
+        out[:, kt.gen_pos] = df
+        out[:, kt.drv_pos] = self.drv_rate
+        return out
+
+    def kinematic_coordinates(self, t: float, ef: FloatArray) -> FloatArray:
+        """``(nd_kin,)`` every coordinate of the kinematics of one state (free ones ``ef``)."""
+        kt = self.kt
+        if kt is self.tree:
+            return ef
+        out = np.empty(kt.nd)
+        out[kt.gen_pos] = ef
+        out[kt.drv_pos] = self.drv_ref0 + self.drv_rate * (t - self.seg.t0)
+        return out
+
     def derivatives(self, t: float, y: FloatArray) -> tuple[FloatArray, _Eval, FloatArray]:
         """``dy/dt (K, ny)`` of states ``y (K, ny)``, the kernel's results and the base's
         rate relative to LVLH ``(K, 3)``."""
@@ -1241,7 +1328,12 @@ class _Segment:
         ef, df = y[:, 7:7 + nd], y[:, 7 + nd:]
         ycol, zcol = _lvlh_columns(q)
         eta, ref = self._full(t, ef)
-        ev = _evaluate(tr, eta, df, w0, zcol, self.omega, self.gravity)
+        ev = _evaluate(self.kt, eta, self.kinematic_rates(df), w0, zcol, self.omega,
+                       self.gravity)
+        if self.kt is not tr:
+            sel = self.kt.sel
+            ev = ev._replace(mass_matrix=ev.mass_matrix[:, sel][:, :, sel],
+                             forces=ev.forces[:, sel])
         forces = ev.forces
         rf = ref.ravel()[tr.flat]
         rr = self.seg.ref_rate.ravel()[tr.flat]
@@ -1298,7 +1390,11 @@ class _Segment:
         q0, q1, q2, q3 = q0 / norm, q1 / norm, q2 / norm, q3 / norm
         q = np.array((q0, q1, q2, q3))
         w0, ef, df = y[4:7], y[7:7 + nd], y[7 + nd:]
-        mj.position(q, w0, ef, df, self.omega, self.gravity)
+        if self.kt is tr:
+            mj.position(q, w0, ef, df, self.omega, self.gravity)
+        else:
+            mj.position(q, w0, self.kinematic_coordinates(t, ef),
+                        self.kinematic_rates(df[None])[0], self.omega, self.gravity)
         force = self.kf_ref - tr.kf * ef - tr.cf * df
         if self.moving:
             force += (t - self.seg.t0) * self.k_ratef
@@ -1476,6 +1572,9 @@ def simulate(
     segments: list[tuple[float, float]] = []
     nfev = 0
     pos = 0
+    # the prescribed rates of the segment before: none at t = 0, where the initial rates are
+    # those of the structure before its first step starts (the kinematic engine's rule)
+    drives: dict[str, FloatArray] = {}
     for it in items:
         if isinstance(it, _Switch):
             y = _switch_state(it, y)
@@ -1492,6 +1591,9 @@ def simulate(
         t_eval = t_sel if t_sel.size and t_sel[-1] == it.t1 else np.append(t_sel, it.t1)
         sg = _Segment(it, omega, torques, kernel)
         tr = it.tree
+        y = _prescribed_jump(sg, y, drives)
+        drives = {key: np.where(tr.free[i], 0.0, it.ref_rate[i])
+                  for i, key in enumerate(tr.ids, start=1)}
         scale = _state_scale(tr, omega)
         y[:4] /= np.linalg.norm(y[:4])
         kwargs: dict[str, object] = {}
@@ -1567,7 +1669,7 @@ def _outputs(sg: _Segment, t: FloatArray, ys: FloatArray
     tr, seg, omega = sg.tree, sg.seg, sg.omega
     nd = tr.nd
     m = t.shape[0]
-    mm = np.empty((m, tr.n, tr.n))
+    mm = np.empty((m, sg.kt.n, sg.kt.n))  # every coordinate of the kinematics
     cg = np.empty((m, 3))
     cgv = np.empty((m, 3))
     eta_all = np.empty((m, tr.nb, 4))
@@ -1579,13 +1681,14 @@ def _outputs(sg: _Segment, t: FloatArray, ys: FloatArray
         eta.reshape(b - a, -1)[:, tr.flat] = y[:, 7:7 + nd]
         eta_all[a:b] = eta
         _, zcol = _lvlh_columns(y[:, :4])
-        ev = _evaluate(tr, eta, y[:, 7 + nd:], y[:, 4:7], zcol, omega, False)
+        ev = _evaluate(sg.kt, eta, sg.kinematic_rates(y[:, 7 + nd:]), y[:, 4:7], zcol, omega,
+                       False)
         mm[a:b], cg[a:b], cgv[a:b] = ev.mass_matrix, ev.cg_m, ev.cg_velocity_m_s
     q = ys[:, :4] / np.linalg.norm(ys[:, :4], axis=1, keepdims=True)
     c = dcm_from_quaternion(q)
     w0 = ys[:, 4:7]
     wr = w0 + omega * c[:, :, 1]
-    u = np.concatenate([w0, ys[:, 7 + nd:]], axis=1)
+    u = np.concatenate([w0, sg.kinematic_rates(ys[:, 7 + nd:])], axis=1)
     hb = np.einsum("kij,kj->ki", mm[:, :3], u)
     inertia = mm[:, :3, :3].copy()
     h_rel = hb - np.einsum("kij,kj->ki", inertia, w0)
@@ -1616,7 +1719,7 @@ def _outputs(sg: _Segment, t: FloatArray, ys: FloatArray
         conservative = False
     jac = np.full(m, np.nan)
     if conservative:
-        ur = np.concatenate([wr, ys[:, 7 + nd:]], axis=1)
+        ur = np.concatenate([wr, sg.kinematic_rates(ys[:, 7 + nd:])], axis=1)
         kin = 0.5 * np.einsum("ki,kij,kj->k", ur, mm, ur)
         defl = ys[:, 7:7 + nd] - refs.reshape(m, -1)[:, tr.flat]
         spring = 0.5 * np.sum(np.where(np.isfinite(tr.kf), tr.kf, 0.0) * defl**2, axis=1)
