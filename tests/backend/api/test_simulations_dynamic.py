@@ -89,8 +89,14 @@ def test_unsupported_actions_are_refused_naming_the_action(client: TestClient) -
     r = _post(client, doc)
     assert r.status_code == 422
     d = r.json()["detail"][0]
-    assert d["loc"] == ["body", "plan", "steps", 1, "actions", 0, "kind"]
+    assert d["loc"] == ["body", "plan", "steps", 1, "actions", 0, "component_id"]
     assert "not supported by the dynamic model" in d["msg"] and "kinematic" in d["msg"]
+    doc = plan()  # a jointed box cannot be extended: only rods
+    doc["steps"].append({"name": "grow", "actions": [
+        {"kind": "extend", "component_id": "arm1", "to_length_m": 5.0, "speed_m_s": 0.1}]})
+    d = _post(client, doc).json()["detail"][0]
+    assert d["loc"] == ["body", "plan", "steps", 1, "actions", 0, "component_id"]
+    assert "only a rod can be extended" in d["msg"]
     doc = plan()
     doc["steps"][0]["actions"][0]["path_m"] = [[0, 0, 6.5], [1, 0, 6.5]]
     d = _post(client, doc).json()["detail"][0]
@@ -173,3 +179,25 @@ def test_both_kernels_are_offered_and_agree(client: TestClient) -> None:
     assert r.status_code == 422
     d = r.json()["detail"][0]
     assert d["loc"] == ["body", "options", "kernel"] and "mujoco" in d["msg"]
+
+
+def test_a_rod_on_a_joint_extends_in_the_dynamic_model(client: TestClient) -> None:
+    """A mast on a compliant hinge deploys from 2 m to 20 m at 0.1 m/s (180 s): the run
+    answers, the inertia grows by the rod's m L²/12 change, and the Jacobi integral is null
+    while it moves."""
+    doc = plan()
+    doc["components"].append({
+        "id": "mast", "shape": "rod", "mass_kg": 30.0, "start_m": [2, 0, 6], "end_m": [2, 0, 8],
+        "joint": {"parent": "base", "anchor_m": [2, 0, 6], "axis": [0, 0, 1],
+                  "stiffness": {"translation_n_m": None, "rotation_n_m_rad": [5.0, 5.0, None]},
+                  "damping": {"translation_n_s_m": 0.0, "rotation_n_m_s_rad": [2.0, 2.0, 0.0]}}})
+    doc["steps"] = [{"name": "deploy", "actions": [
+        {"kind": "extend", "component_id": "mast", "to_length_m": 20.0, "speed_m_s": 0.1}]}]
+    for kernel in ("mujoco", "kane"):
+        r = _post(client, doc, t_end_s=240.0, sample_s=30.0, kernel=kernel)
+        assert r.status_code == 200, r.text
+        cols = r.json()["result"]
+        i_yy = np.array(cols["inertia_kg_m2"], dtype=float)[:, 1, 1]
+        assert i_yy[-1] - i_yy[0] > 30.0 * (20.0**2 - 2.0**2) / 12.0
+        j = cols["jacobi_kg_m2_s2"]
+        assert j[3] is None and j[-1] is not None  # moving until 180 s, then defined

@@ -251,8 +251,10 @@ def test_an_attached_part_joins_at_rest_and_a_removed_one_leaves() -> None:
 
 
 @pytest.mark.parametrize(("steps", "where", "words"), [
-    ([mb.Step("s", (cs.Extend("rod", 30.0, 0.1),))], ("steps", 0, "actions", 0, "kind"),
-     "not supported by the dynamic model"),
+    ([mb.Step("s", (cs.Extend("rod", 30.0, 0.1),))],
+     ("steps", 0, "actions", 0, "component_id"), "which has no joint"),
+    ([mb.Step("s", (cs.Extend("mast", 30.0, 0.1),))],
+     ("steps", 0, "actions", 0, "component_id"), "only a rod can be extended"),
     ([mb.Step("s", (cs.Move("base", np.array([[0.0, 0, 0], [1.0, 0, 0]]), 0.1),))],
      ("steps", 0, "actions", 0, "component_id"), "no joint"),
     ([mb.Step("s", (cs.Move("mast", np.array([[0.0, 0, 2.0], [1.0, 0, 2.0]]), 0.1),))],
@@ -437,3 +439,80 @@ def test_a_prescribed_slew_with_compliant_hinges_follows_its_drive() -> None:
     assert np.max(np.abs(rs[0].total_momentum_inertial_kg_m2_s
                          - rs[0].total_momentum_inertial_kg_m2_s[0])) < 1e-9 * np.max(
         np.abs(rs[0].total_momentum_inertial_kg_m2_s[0]))
+
+
+# -- extension of rods on joints ---------------------------------------------------------------
+
+
+def _masts(k_rot: float, c_rot: float = 0.0, offset: bool = True
+           ) -> tuple[dict[str, mp.Body], dict[str, mb.Joint]]:
+    """Paper Fig. 8: a base with two 2 t masts on joints at its top and bottom, stowed at 10 m,
+    to be deployed along the local vertical — off the base's centre in x (``offset``: then
+    they carry relative momentum) or on its axis; hinges x and y of stiffness ``k_rot``
+    (``inf``: locked), slide and twist locked."""
+    initial: dict[str, mp.Body] = {"base": mp.box(1.0e4, [0.0, 0.0, 0.0], [8.0, 12.0, 6.0])}
+    joints: dict[str, mb.Joint] = {}
+    xs = (1.5, -0.5) if offset else (0.0, 0.0)
+    for (name, sgn), x in zip((("up", -1.0), ("down", 1.0)), xs, strict=True):
+        z0 = 3.0 * sgn
+        initial[name] = mp.Rod(2000.0, np.array([x, 0.0, z0]),
+                               np.array([x, 0.0, z0 + 10.0 * sgn]))
+        joints[name] = mb.Joint(mb.BASE, np.array([x, 0.0, z0]), np.array([0.0, 0.0, sgn]),
+                                np.array([INF, k_rot, k_rot, INF]),
+                                np.array([0.0, c_rot, c_rot, 0.0]))
+    return initial, joints
+
+
+def _deploy(step: type, speed: float = 0.1, down_m: float = 70.0
+            ) -> list:  # type: ignore[type-arg]
+    return [step("deploy", (cs.Extend("up", 100.0, speed), cs.Extend("down", down_m, speed))),
+            step("hold", (cs.Wait(600.0),))]
+
+
+@pytest.mark.parametrize("kernel", mb.KERNELS)
+def test_rods_extending_on_locked_joints_match_the_kinematic_engine(kernel: str) -> None:
+    """Two masts deployed on locked joints (unequal lengths, so the CG moves and the inertia
+    changes in pitch and roll) are the kinematic engine's ``extend`` (paper eqs. (18)-(22),
+    its own I(t), dI/dt and h(t)) of the same rods as parts of the base: base attitude within
+    1e-7 rad, inertia and base offset within 1e-9 of their scale, relative momentum within
+    1e-6 of its, under gravity gradient, from a tilted start with a rate."""
+    initial, joints = _masts(INF)
+    seq = mb.MultibodySequence(initial, joints, _deploy(mb.Step))
+    assert seq.t_end_s == pytest.approx(900.0 + 600.0)
+    r = mb.simulate(seq, orbit_rate_rad_s=OM, t_end_s=seq.t_end_s + 300.0, sample_s=30.0,
+                    initial_angles_rad=ANGLES, initial_rates_rad_s=RATES, kernel=kernel)
+    rk = rigid_simulate(cs.ConstructionSequence(initial, _deploy(cs.Step)), orbit_rate_rad_s=OM,
+                        t_end_s=seq.t_end_s + 300.0, sample_s=30.0, initial_angles_rad=ANGLES,
+                        initial_rates_rad_s=RATES, model="kinematic", rtol=1e-11)
+    i_scale = float(np.max(np.abs(rk.inertia_kg_m2)))
+    assert rk.inertia_kg_m2[-1, 1, 1] > 5.0 * rk.inertia_kg_m2[0, 1, 1]  # it grows a lot
+    assert np.max(np.abs(r.inertia_kg_m2 - rk.inertia_kg_m2)) < 1e-9 * i_scale
+    assert np.max(np.abs(r.base_offset_m - rk.base_offset_m)) < 1e-9 * 100.0
+    assert np.max(np.abs(r.angles_rad - rk.angles_rad)) < 1e-7
+    h_scale = float(np.max(np.abs(rk.relative_momentum_kg_m2_s)))
+    assert h_scale > 0.0
+    assert np.max(np.abs(r.relative_momentum_kg_m2_s - rk.relative_momentum_kg_m2_s)) \
+        < 1e-6 * h_scale
+
+
+@pytest.mark.parametrize("kernel", mb.KERNELS)
+def test_masts_deploying_on_compliant_hinges_conserve_momentum_and_follow_eq23(
+        kernel: str) -> None:
+    """Torque-free symmetric deployment on stiff, damped hinges (Fig. 8 with GG off): the
+    total angular momentum is conserved through the deployment, its start and its stop (2e-9
+    at rtol 1e-11; the drift scales with the tolerance: 2e-8 at the default 1e-9), and the pitch
+    rate follows paper eq. (23), ω(t) = I(0) ω(0) / I(t) for a spin about a principal axis with
+    no relative momentum, to 1e-3 (the hinges' deflection is the only departure)."""
+    initial, joints = _masts(2.0e6, 4.0e6, offset=False)
+    seq = mb.MultibodySequence(initial, joints, _deploy(mb.Step, speed=0.2, down_m=100.0))
+    w0 = 2.0 * OM
+    r = mb.simulate(seq, orbit_rate_rad_s=OM, t_end_s=seq.t_end_s, sample_s=15.0,
+                    initial_rates_rad_s=[0.0, w0 + OM, 0.0], torques=(), kernel=kernel,
+                    rtol=1e-11, atol=1e-13)
+    h = r.total_momentum_inertial_kg_m2_s
+    assert np.max(np.linalg.norm(h - h[0], axis=1)) < 2e-9 * np.linalg.norm(h[0])
+    iyy = r.inertia_kg_m2[:, 1, 1]
+    assert iyy[-1] > 10.0 * iyy[0]
+    w = r.rates_inertial_rad_s[:, 1]
+    assert np.max(np.abs(w / (iyy[0] * w0 / iyy) - 1.0)) < 1e-3
+    assert np.max(np.abs(r.joint_deflection_rad["up"])) > 0.0

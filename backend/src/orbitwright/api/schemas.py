@@ -261,7 +261,7 @@ class SimulationOptions(_In):
         "on compliant joints (springs and dampers, paper §III.E) with gravity gradient on "
         "every body; moves along a joint axis and rotations about a hinge drive the joints' "
         "setpoints (a locked coordinate follows its drive exactly: a prescribed motion), "
-        "other motions are refused.",
+        "an extend deploys a rod on a joint; other motions are refused.",
     )
     torques: list[str] = Field(["gravity_gradient"], max_length=10,
                                description="External torques; [] is torque-free.")

@@ -43,6 +43,13 @@ and dampers :math:`-K(\eta-\eta_r) - C(\dot\eta-\dot\eta_r)` as generalised forc
 (``qfrc_applied``); MuJoCo's own gravity, contacts, constraints, springs and dampers are
 switched off.
 
+*Extension.* A rod that extends (:mod:`~orbitwright.physics.multibody`, *Extension*) gets
+its current CG and inertia written into the model at every evaluation; what MuJoCo's rigid
+bodies do not know — the CG moving within the body at :math:`\dot{\mathbf c}` and the
+inertia growing at :math:`\dot{\mathbf J}` — goes in as loads: :math:`-2m
+\boldsymbol\Omega\times\dot{\mathbf c}` at the CG and :math:`-\dot{\mathbf J}
+\boldsymbol\Omega`, with Ω from MuJoCo's velocity stage.
+
 *Jacobian.* The implicit integrators get the Jacobian of the stiff part: with
 :math:`\mathbf A = \mathbf M^{-1}` from MuJoCo's factorised mass matrix,
 :math:`\partial\dot{\mathbf u}/\partial\boldsymbol\eta \approx -\mathbf A_{:,\eta}K`,
@@ -57,6 +64,7 @@ one per state.
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import Protocol
 
 import mujoco  # type: ignore[import-untyped, unused-ignore]
 import numpy as np
@@ -68,6 +76,20 @@ IntArray = NDArray[np.int64]
 _KINDS = ("slide", "hinge", "hinge", "hinge")
 _HINGE_AXES = ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0))
 _SKIP_POS = int(mujoco.mjtStage.mjSTAGE_POS)
+_SKIP_VEL = int(mujoco.mjtStage.mjSTAGE_VEL)
+
+
+class Shape(Protocol):
+    """The bodies' mass distribution while rods extend (engine order, reference coordinates)."""
+
+    @property
+    def cg0(self) -> FloatArray: ...  # (nb, 3) CG
+    @property
+    def cg_rate(self) -> FloatArray: ...  # (nb, 3) its velocity within the body
+    @property
+    def inertia_rate(self) -> FloatArray: ...  # (nb,) J̇ / J
+    @property
+    def inertia_scale(self) -> FloatArray: ...  # (nb,) J over the model's J
 
 
 def _fmt(v: Sequence[float] | FloatArray) -> str:
@@ -170,10 +192,12 @@ class MujocoKernel:
         mujoco.mj_setConst(m, self.data)
         self.mass = np.asarray(mass_kg, dtype=float)[:, None]
         self.inertia_diag = np.array(m.body_inertia[self.body_id])
+        self.cg_ref = np.array(m.body_ipos[self.body_id])
+        self._reshaped = False
+        self._stage = _SKIP_POS
         if sorted(self.body_id.tolist()) != list(range(1, nb + 1)):
             raise RuntimeError("the MuJoCo model has bodies other than the assembly's")
         self._mass_mj = np.array(m.body_mass[1:])[:, None]
-        self._inertia_mj = np.array(m.body_inertia[1:])
         self._om = -1.0
         self._tidal = np.zeros((nb, 3))
         self._gg = np.zeros(2)
@@ -200,14 +224,22 @@ class MujocoKernel:
         return xm[:, :6].reshape(-1, 2, 3)
 
     def position(self, q: FloatArray, w0: FloatArray, eta: FloatArray, eta_rate: FloatArray,
-                 orbit_rate: float, gravity: bool) -> None:
+                 orbit_rate: float, gravity: bool, shape: Shape | None = None) -> None:
         """Set one state and compute its positions and orbital loads.
 
         ``q (4,)`` the unit quaternion of :math:`C_{BL}`, ``w0 (3,)`` the base's inertial rate
         (base axes), ``eta, eta_rate (nd,)`` the free joint coordinates and rates; ``gravity``
-        switches the tidal forces and gravity-gradient torques on.
+        switches the tidal forces and gravity-gradient torques on; ``shape`` the bodies' mass
+        distribution while rods extend (CG, inertia scale and their rates, engine order).
         """
         m, d = self.model, self.data
+        if shape is not None:
+            m.body_ipos[self.body_id] = shape.cg0
+            m.body_inertia[self.body_id] = self.inertia_diag * shape.inertia_scale[:, None]
+        elif self._reshaped:
+            m.body_ipos[self.body_id] = self.cg_ref
+            m.body_inertia[self.body_id] = self.inertia_diag
+        self._reshaped = shape is not None
         d.qpos[3:7] = q
         d.qpos[self._qsel] = eta
         d.qvel[3:6] = w0
@@ -225,11 +257,27 @@ class MujocoKernel:
             xf[1:, :3] = (d.xipos[1:] - d.subtree_com[1]) * self._tidal
             # GG torque 3Ω² ẑ × (J ẑ), J ẑ = R diag(I) Rᵀ ẑ (world), Rᵀ ẑ R's third row
             xm = d.ximat[1:]
-            jz = self._xy_rows(xm) @ (self._inertia_mj * xm[:, 6:9])[:, :, None]
+            jz = self._xy_rows(xm) @ (m.body_inertia[1:] * xm[:, 6:9])[:, :, None]
             xf[1:, 3:5] = jz[:, ::-1, 0] * self._gg
             xf[1:, 5] = 0.0
         else:
             xf[1:] = 0.0
+        self._stage = _SKIP_POS
+        if shape is not None and (np.any(shape.inertia_rate != 0.0)
+                                  or np.any(shape.cg_rate != 0.0)):
+            # an extending rod: its CG moves within it at ċ and its inertia grows at J̇, which
+            # MuJoCo's rigid bodies do not know; as loads: -2mΩ×(Rċ) at the CG and -J̇Ω
+            mujoco.mj_fwdVelocity(m, d)
+            ids = self.body_id
+            om = d.cvel[ids, :3]  # angular velocity, world axes
+            xm = d.xmat[ids].reshape(-1, 3, 3)
+            cdot = np.einsum("bij,bj->bi", xm, shape.cg_rate)
+            xf[ids, :3] -= 2.0 * self.mass * np.cross(om, cdot)
+            r = d.ximat[ids].reshape(-1, 3, 3)
+            jw = np.einsum("bij,bj->bi", r, m.body_inertia[ids]
+                           * np.einsum("bji,bj->bi", r, om))
+            xf[ids, 3:] -= shape.inertia_rate[:, None] * jw
+            self._stage = _SKIP_VEL
 
     def accelerations(self, joint_force: FloatArray,
                       base_torque_body: FloatArray | None = None) -> FloatArray:
@@ -241,7 +289,7 @@ class MujocoKernel:
         if base_torque_body is not None:
             d.xfrc_applied[self.root, 3:] += d.xmat[self.root].reshape(3, 3) @ base_torque_body
         d.qfrc_applied[self._vsel_gen] = joint_force
-        mujoco.mj_forwardSkip(m, d, _SKIP_POS, 0)
+        mujoco.mj_forwardSkip(m, d, self._stage, 0)
         if not self.prescribed:
             self._mgg = None
             return np.asarray(d.qacc[self.rows])

@@ -56,6 +56,7 @@ and the free joint coordinates :math:`\boldsymbol\eta`. The generalised speeds a
 values and rates (constant within a segment, so no acceleration of their own); the equations
 are then the rows and columns of the free coordinates only — Kane's equations with rheonomic
 constraints, whose velocity products carry the prescribed rates (Kane & Levinson 1985, §4.4).
+Rods that extend change shape in a prescribed way too (*Extension*).
 
 *Velocities.* With :math:`\hat{\mathbf g}_d` the axis of joint coordinate :math:`d` and
 :math:`\mathbf P_d` its pivot (base axes), and :math:`\mathcal A(i)` the coordinates between
@@ -144,6 +145,24 @@ constant. Without gravity gradient the tidal-and-GG term is left out and J = T -
 conserved as well. Damping makes J decrease at the rate :math:`\sum C\dot\eta^2`. It is output
 where no setpoint moves and every load is conservative; NaN elsewhere.
 
+Extension
+---------
+An ``extend`` of a rod on a joint deploys it from its fixed start with the kinematic engine's
+mass model (:mod:`orbitwright.physics.construction`: the whole mass stays uniform over the
+current length L(t)), so within the rod's own frame its CG moves at
+:math:`\dot{\mathbf c}_0 = \tfrac12\dot L\hat{\mathbf e}` and its inertia about the CG grows
+as :math:`\mathbf J \propto L^2`, :math:`\dot{\mathbf J} = (2\dot L/L)\mathbf J`. The mass
+elements move along the rod's axis, through its CG, so they carry no angular momentum about it
+(:math:`\mathbf H_i = \mathbf J_i\boldsymbol\Omega_i`). The deformation is prescribed:
+virtual displacements of the rod stay rigid, and Kane's equations keep their form with the
+rod's velocity and acceleration taking the extra terms :math:`R_i\dot{\mathbf c}_0` and
+:math:`2\boldsymbol\omega_i\times R_i\dot{\mathbf c}_0` and its inertia torque
+:math:`-(\mathbf J\dot{\boldsymbol\Omega} + \boldsymbol\Omega\times\mathbf J
+\boldsymbol\Omega + \dot{\mathbf J}\boldsymbol\Omega)` (Newton-Euler for a body of
+variable shape and constant mass). The angular momentum of the extension velocities,
+:math:`\sum m_i\boldsymbol\rho_i\times R_i\dot{\mathbf c}_0`, is part of **H**; where an
+extension starts or stops the free speeds jump as for a drive (*Integration*).
+
 Events
 ------
 ``add`` and ``remove`` happen at the start of a step with the generalised speeds of the bodies
@@ -181,8 +200,8 @@ frequencies are the square roots of the generalised eigenvalues of (K, M) at the
 drive starts or stops) the free speeds jump so that their generalised momenta stay continuous
 (:func:`_prescribed_jump`; at t = 0 the initial rates are those before the first step).
 
-Limits: no joint limits or friction; a joint's geometry (anchor, axis) is fixed in its parent;
-parts do not change shape (``extend`` is refused: use a move along the joint); no contact.
+Limits: no joint limits or friction; a joint's geometry (anchor, axis) is fixed in its parent
+(a part hanging on a rod keeps its anchor while the rod extends); no contact.
 """
 
 from __future__ import annotations
@@ -208,6 +227,7 @@ from orbitwright.physics.dynamics import (
 )
 from orbitwright.physics.mass_properties import (
     Body,
+    Rod,
     composite,
     principal_axes,
     principal_axis_offset_rad,
@@ -415,10 +435,15 @@ class _Tree:
         self.c = np.zeros((nb, 4))
         self.mass[0], self.cg0[0], self.j0[0] = bp.mass_kg, bp.cg_m, bp.inertia_kg_m2
         self.locs: list[tuple[str | int, ...]] = [()]
+        self.rod_axis = np.zeros((nb, 3))
+        self.rod_length = np.zeros(nb)
         for i, key in enumerate(order, start=1):
             part = jointed[key]
             joint = part.joint
             assert joint is not None
+            if isinstance(part.body, Rod):
+                self.rod_axis[i] = part.body.axis
+                self.rod_length[i] = part.body.length_m
             self.parent[i] = index[self._parent_of(part)]
             self.mass[i] = part.body.mass_kg
             self.cg0[i] = part.body.cg_m
@@ -515,6 +540,18 @@ class _Tree:
         return self._mujoco
 
 
+class _Shape(NamedTuple):
+    """The bodies' mass distribution at one instant when rods extend (module docstring,
+    *Extension*), reference coordinates; every array may have a leading axis of ``K``
+    instants."""
+
+    cg0: FloatArray  # (nb, 3) CG
+    l0: FloatArray  # (nb, 3, 3) square root of the inertia about the CG (J = L Lᵀ)
+    cg_rate: FloatArray  # (nb, 3) velocity of the CG within the body
+    inertia_rate: FloatArray  # (nb,) J̇ / J (the inertia scales as a whole)
+    inertia_scale: FloatArray  # (nb,) J over the assembly's J (the square of the length ratio)
+
+
 class _Eval(NamedTuple):
     """The kernel's results for a batch of ``K`` states."""
 
@@ -523,10 +560,13 @@ class _Eval(NamedTuple):
     cg_m: FloatArray  # (K, 3) system CG in base axes (from the base frame origin)
     cg_velocity_m_s: FloatArray  # (K, 3) its velocity relative to the base frame
     rho_m: FloatArray  # (K, nb, 3) body CGs from the system CG
+    momentum_shape: FloatArray | None = None
+    """(K, n) generalised momentum of the extension velocities (None: no rod extends); its
+    first three entries are their angular momentum about the system CG."""
 
 
 def _evaluate(tree: _Tree, eta: FloatArray, rate: FloatArray, w0: FloatArray, nadir: FloatArray,
-              orbit_rate: float, gravity: bool) -> _Eval:
+              orbit_rate: float, gravity: bool, shape: _Shape | None = None) -> _Eval:
     """Mass matrix and generalised forces (module docstring) of ``K`` states at once.
 
     ``eta (K, nb, 4)`` every joint coordinate (locked ones at their setpoints), ``rate (K, nd)``
@@ -564,7 +604,8 @@ def _evaluate(tree: _Tree, eta: FloatArray, rate: FloatArray, w0: FloatArray, na
     trans = tf[..., :3, 3]
     rpar = rot[:, t.parent]
     piv = (rpar @ slid[..., None])[..., 0] + trans[:, t.parent]
-    c = (rot @ t.cg0[:, :, None])[..., 0] + trans
+    cg0, l0 = (t.cg0, t.l0) if shape is None else (shape.cg0, shape.l0)
+    c = (rot @ cg0[..., None])[..., 0] + trans
     g = np.empty((kk, nb, 4, 3))
     g[:, :, 0] = (rpar @ t.axis[:, :, None])[..., 0]
     g[:, :, 1] = rpar[..., 0]
@@ -572,7 +613,7 @@ def _evaluate(tree: _Tree, eta: FloatArray, rate: FloatArray, w0: FloatArray, na
     g[:, :, 3] = rot[..., 2]
     gf = g.reshape(kk, nb * 4, 3)[:, t.flat]
     pf = piv[:, t.dof_body]
-    lrot = rot @ t.l0
+    lrot = rot @ l0
     anc, prec, hm, sm = t.anc, t.prec, t.hm, t.sm
     gfh = gf * hm
     gr = gf * rate[:, :, None]
@@ -588,6 +629,9 @@ def _evaluate(tree: _Tree, eta: FloatArray, rate: FloatArray, w0: FloatArray, na
     gxp = gfxp * rate[:, :, None]
     gdr = x1[:, 2 * nd:3 * nd]
     v_rel = x1[:, 3 * nd:] + anc @ (grs - gxp)
+    if shape is not None:  # an extending rod's CG moves within it
+        dsh = (rot @ shape.cg_rate[..., None])[..., 0]
+        v_rel = v_rel + dsh
     pdot = x1[:, nd:2 * nd] + prec @ (grs - gxp)
     gdrh = gdr * hm
     wd_rel = anc @ gdrh
@@ -598,6 +642,8 @@ def _evaluate(tree: _Tree, eta: FloatArray, rate: FloatArray, w0: FloatArray, na
                 np.concatenate((pf, pdot, c, v_rel, rho, w_rel), axis=1))
     a_rel = (x2[:, 2 * nd:2 * nd + nb] + x2[:, 2 * nd + nb:2 * nd + 2 * nb]
              + anc @ (gdr * sm - x2[:, :nd] - x2[:, nd:2 * nd]))
+    if shape is not None:  # the second half of its Coriolis term, 2 ω × ċ
+        a_rel = a_rel + _cross(w_rel, dsh)
     w0xrho = x2[:, 2 * nd + 2 * nb:2 * nd + 3 * nb]
     albar = wd_rel + x2[:, 2 * nd + 3 * nb:]
     cg_v = share @ v_rel
@@ -629,12 +675,17 @@ def _evaluate(tree: _Tree, eta: FloatArray, rate: FloatArray, w0: FloatArray, na
     x3 = _cross(np.concatenate((wb, nb3, rho), axis=1),
                 np.concatenate((jx[:, 1], jx[:, 2], fl), axis=1))
     tl = -jx[:, 0] - x3[:, :nb]
+    if shape is not None:  # d(JΩ)/dt of a growing inertia: J̇Ω
+        tl = tl - shape.inertia_rate[..., None] * jx[:, 1]
     if gravity:
         tl = tl + (3.0 * orbit_rate * orbit_rate) * x3[:, nb:2 * nb]
     q = np.empty((kk, n))
     q[:, :3] = (x3[:, 2 * nb:] + tl).sum(axis=1)
     q[:, 3:] = np.einsum("kdbi,kbi->kd", lin, fl) + (gfh * (anc.T @ tl)).sum(axis=-1)
-    return _Eval(mm, q, cg, cg_v, rho)
+    p_shape = None
+    if shape is not None:
+        p_shape = np.einsum("knbi,kbi->kn", z[:, :, :, :3], dsh * sq)
+    return _Eval(mm, q, cg, cg_v, rho, p_shape)
 
 
 def _setpoint_pose(tree: _Tree, eta: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
@@ -655,10 +706,10 @@ def _setpoint_pose(tree: _Tree, eta: FloatArray) -> tuple[FloatArray, FloatArray
     return rot, piv, g
 
 
-def _rest_matrix(tree: _Tree, eta: FloatArray) -> FloatArray:
+def _rest_matrix(tree: _Tree, eta: FloatArray, shape: _Shape | None = None) -> FloatArray:
     """Mass matrix ``(n, n)`` of one configuration ``eta (nb, 4)``."""
     ev = _evaluate(tree, eta[None], np.zeros((1, tree.nd)), np.zeros((1, 3)),
-                   np.array([[0.0, 0.0, 1.0]]), 0.0, False)
+                   np.array([[0.0, 0.0, 1.0]]), 0.0, False, shape)
     return np.asarray(ev.mass_matrix[0])
 
 
@@ -689,6 +740,7 @@ class _StepPlan:
     tree: _Tree
     knots: FloatArray  # (m,) step-local times, 0 and duration included
     ref: FloatArray  # (m, nb, 4)
+    lam: FloatArray | None = None  # (m, nb) rod lengths over their lengths at the step's start
 
 
 _STIFFNESS_FIELD: Final = (("stiffness", "translation_n_m"),
@@ -746,6 +798,7 @@ class MultibodySequence:
         self._initial_tree = _Tree(parts)
         self._check_tree(self._initial_tree, self._ref_array(self._initial_tree, setpoints))
         self._plans: list[_StepPlan] = []
+        self._reshaped = False  # a rod extended in the step before: rebuild the assembly
         self.joint_ids: list[str] = list(self._initial_tree.ids)
         t = 0.0
         tree = self._initial_tree
@@ -838,7 +891,8 @@ class MultibodySequence:
         setpoints = {k: v.copy() for k, v in setpoints.items()}
         loc = ("steps", si, "actions")
         cs.check_one_action_per_component(si, step.actions)
-        changed = False
+        changed = self._reshaped
+        self._reshaped = False
         for ai, action in enumerate(step.actions):
             if not isinstance(action, cs.Remove):
                 continue
@@ -887,6 +941,8 @@ class MultibodySequence:
             self._check_tree(tree, ref0)
         rot, piv, g = _setpoint_pose(tree, ref0)
         profiles: list[tuple[int, int, FloatArray, FloatArray]] = []  # body, coord, knots, vals
+        grows: list[tuple[int, FloatArray, FloatArray]] = []  # body, knots, length ratios
+        extended: dict[str, Body] = {}
         duration = 0.0
         for ai, action in enumerate(step.actions):
             if isinstance(action, cs.Add | Attach | cs.Remove):
@@ -897,11 +953,6 @@ class MultibodySequence:
             cid = action.component_id
             here = (*loc, ai)
             name = {cs.Move: "move", cs.Extend: "extend", cs.Rotate: "rotate"}[type(action)]
-            if isinstance(action, cs.Extend):
-                raise SequenceError((*here, "kind"),
-                                    "extend is not supported by the dynamic model (a part "
-                                    "does not change shape there); use kinematic, or move a "
-                                    "part on a joint along its joint axis")
             if cid not in parts:
                 raise SequenceError((*here, "component_id"),
                                     f"unknown component '{cid}': not in the structure at step "
@@ -912,6 +963,17 @@ class MultibodySequence:
                                     "by the dynamic model (the base body is rigid); use "
                                     "kinematic, or give the part a joint")
             b = tree.index[cid]
+            if isinstance(action, cs.Extend):
+                body = parts[cid].body
+                if not isinstance(body, Rod):
+                    raise SequenceError((*here, "component_id"),
+                                        f"only a rod can be extended; '{cid}' is not a rod")
+                l0 = body.length_m
+                knots = np.array([0.0, abs(action.to_length_m - l0) / action.speed_m_s])
+                grows.append((b, knots, np.array([1.0, action.to_length_m / l0])))
+                extended[cid] = body.with_length(action.to_length_m)
+                duration = max(duration, float(knots[-1]))
+                continue
             if isinstance(action, cs.Move):
                 profiles.append((b, 0, *self._move_profile(action, parts[cid], tree, b, ref0,
                                                            rot, piv, g, here)))
@@ -920,18 +982,27 @@ class MultibodySequence:
                 kind, knots, vals = self._rotate_profile(action, tree, b, ref0, piv, g, here)
                 profiles.append((b, kind, knots, vals))
                 duration = max(duration, float(knots[-1]))
-        knots = np.unique(np.concatenate([[0.0, duration]] + [p[2] for p in profiles]))
+        knots = np.unique(np.concatenate([[0.0, duration]] + [p[2] for p in profiles]
+                                         + [g[1] for g in grows]))
         knots = knots[knots <= duration]
         ref = np.repeat(ref0[None], knots.size, axis=0)
         for b, kind, kn, vals in profiles:
             ref[:, b, kind] = np.interp(knots, kn, vals)
+        lam = np.ones((knots.size, tree.nb))
+        for b, kn, vals in grows:
+            lam[:, b] = np.interp(knots, kn, vals)
+        for cid, body in extended.items():  # the assembly of the next step has the new length
+            part = parts[cid]
+            parts[cid] = _Part(body, part.joint, part.loc)
+            self._reshaped = True
         for i, key in enumerate(tree.ids, start=1):
             setpoints[key] = ref[-1, i].copy()
             if tree.gimbal[i] and np.any(np.abs(ref[:, i, 2]) > GIMBAL_LIMIT_RAD):
                 raise SequenceError((*loc,), f"step {si} turns the middle hinge (y) of "
                                     f"'{key}' past {math.degrees(GIMBAL_LIMIT_RAD):g}°, where "
                                     "the joint's three hinges lock into each other")
-        plan = _StepPlan(si, step.name, start_s, duration, tree, knots, ref)
+        plan = _StepPlan(si, step.name, start_s, duration, tree, knots, ref,
+                         lam if grows else None)
         return plan, parts, setpoints
 
     @staticmethod
@@ -1121,10 +1192,24 @@ class _Seg:
     tree: _Tree
     ref0: FloatArray  # (nb, 4) setpoints at t0
     ref_rate: FloatArray  # (nb, 4)
+    lam0: FloatArray | None = None  # (nb,) rod length ratios at t0 (None: all 1)
+    lam_rate: FloatArray | None = None  # (nb,) their rates, 1/s
 
     @property
     def moving(self) -> bool:
-        return bool(np.any(self.ref_rate != 0.0))
+        return bool(np.any(self.ref_rate != 0.0)) or self.growing
+
+    @property
+    def growing(self) -> bool:
+        return self.lam_rate is not None and bool(np.any(self.lam_rate != 0.0))
+
+    def at(self, a: float, b: float) -> _Seg:
+        """The part of this segment from ``a`` to ``b``."""
+        lam0 = None if self.lam0 is None or self.lam_rate is None else (
+            self.lam0 + self.lam_rate * (a - self.t0))
+        return _Seg(a, b, self.step_index, self.step_start_s, self.tree,
+                    self.ref0 + self.ref_rate * (a - self.t0), self.ref_rate, lam0,
+                    self.lam_rate)
 
 
 @dataclass
@@ -1140,6 +1225,7 @@ def _plan(seq: MultibodySequence, t_end: float) -> list[_Seg | _Switch]:
     items: list[_Seg | _Switch] = []
     tree = seq._initial_tree
     ref_end = np.zeros((tree.nb, 4))
+    lam_end: FloatArray | None = None
     last_k, last_start = -1, 0.0
     for p in seq._plans:
         if p.start_s >= t_end:
@@ -1154,13 +1240,18 @@ def _plan(seq: MultibodySequence, t_end: float) -> list[_Seg | _Switch]:
                 break
             rate = (p.ref[j + 1] - p.ref[j]) / (b - a)
             t1 = p.start_s + b if b < local_end else min(p.start_s + p.duration_s, t_end)
+            lam0 = lam_rate = None
+            if p.lam is not None:
+                lam0, lam_rate = p.lam[j].copy(), (p.lam[j + 1] - p.lam[j]) / (b - a)
             items.append(_Seg(p.start_s + a, t1, p.index, p.start_s, tree, p.ref[j].copy(),
-                              rate))
+                              rate, lam0, lam_rate))
         ref_end = p.ref[-1]
+        lam_end = None if p.lam is None else p.lam[-1].copy()
         last_k, last_start = p.index, p.start_s
     if t_end > seq.t_end_s or not seq._plans:
         items.append(_Seg(seq.t_end_s, t_end, last_k, last_start, tree, ref_end.copy(),
-                          np.zeros_like(ref_end)))
+                          np.zeros_like(ref_end), lam_end,
+                          None if lam_end is None else np.zeros_like(lam_end)))
     return items
 
 
@@ -1176,8 +1267,7 @@ def _chunk(items: list[_Seg | _Switch], max_segment_s: float | None) -> list[_Se
         edges = np.linspace(it.t0, it.t1, m + 1).tolist()
         edges[-1] = it.t1
         for a, b in itertools.pairwise(edges):
-            out.append(_Seg(a, b, it.step_index, it.step_start_s, it.tree,
-                            it.ref0 + it.ref_rate * (a - it.t0), it.ref_rate))
+            out.append(it.at(a, b))
     return out
 
 
@@ -1200,6 +1290,27 @@ def _switch_state(sw: _Switch, y: FloatArray) -> FloatArray:
     return out
 
 
+def _rod_shape(tree: _Tree, lam: FloatArray, lam_rate: FloatArray) -> _Shape:
+    r"""Mass distribution of ``tree``'s bodies with every rod at ``lam`` times its length in
+    the assembly (``(nb,)`` or ``(K, nb)``), growing at ``lam_rate (nb,)`` 1/s (module
+    docstring, *Extension*): the CG moves along the rod at half the tip's speed and
+    :math:`\mathbf J \propto L^2`."""
+    half = 0.5 * tree.rod_length
+    cg0 = tree.cg0 + ((lam - 1.0) * half)[..., None] * tree.rod_axis
+    cg_rate = np.broadcast_to((lam_rate * half)[:, None] * tree.rod_axis, cg0.shape)
+    return _Shape(cg0, tree.l0 * lam[..., None, None], np.ascontiguousarray(cg_rate),
+                  np.broadcast_to(2.0 * lam_rate / lam, lam.shape), lam * lam)
+
+
+def _drives(sg: _Segment) -> dict[str, FloatArray]:
+    """Every part's prescribed rates in segment ``sg``: ``(5,)`` the locked coordinates'
+    setpoint rates and the extension speed of a rod, m/s."""
+    tr, seg = sg.tree, sg.seg
+    speed = (np.zeros(tr.nb) if seg.lam_rate is None else seg.lam_rate * tr.rod_length)
+    return {key: np.append(np.where(tr.free[i], 0.0, seg.ref_rate[i]), speed[i])
+            for i, key in enumerate(tr.ids, start=1)}
+
+
 def _prescribed_jump(sg: _Segment, y: FloatArray, before: Mapping[str, FloatArray]
                      ) -> FloatArray:
     r"""The state after the rates of prescribed coordinates change at the start of segment
@@ -1208,26 +1319,40 @@ def _prescribed_jump(sg: _Segment, y: FloatArray, before: Mapping[str, FloatArra
     coordinates only, so the generalised momenta of the free speeds are continuous:
     :math:`\mathbf M_{gg}\mathbf u_g^+ + \mathbf M_{gp}\dot{\boldsymbol\eta}_p^+ =
     \mathbf M_{gg}\mathbf u_g^- + \mathbf M_{gp}\dot{\boldsymbol\eta}_p^-` — for the base's
-    rows the total angular momentum about the system CG, the kinematic engine's rule."""
+    rows the total angular momentum about the system CG, the kinematic engine's rule. An
+    extension starting or stopping is a drive too: the generalised momentum of its velocities
+    (:attr:`_Eval.momentum_shape`) enters the same balance."""
     tr, seg = sg.tree, sg.seg
-    old = np.zeros((tr.nb, 4))
+    old = np.zeros((tr.nb, 5))
     for i, key in enumerate(tr.ids, start=1):
         if key in before:
             old[i] = before[key]
-    new = np.where(tr.free, 0.0, seg.ref_rate)
+    new = np.zeros((tr.nb, 5))
+    for i, v in enumerate(_drives(sg).values(), start=1):
+        new[i] = v
     if np.array_equal(old, new):
         return y
-    kt = tr.kinematic((seg.ref0 != 0.0) | (seg.ref_rate != 0.0) | (old != 0.0))
+    kt = tr.kinematic((seg.ref0 != 0.0) | (seg.ref_rate != 0.0) | (old[:, :4] != 0.0))
     nd = tr.nd
     eta = seg.ref0.copy()
     eta.ravel()[tr.flat] = y[7:7 + nd]
-    mm = _rest_matrix(kt, eta)
+    lam = np.ones(tr.nb) if seg.lam0 is None else seg.lam0
+    length = np.where(tr.rod_length > 0.0, tr.rod_length, 1.0)
+    p_shape = []
+    for rates in (old, new):
+        ev = _evaluate(kt, eta[None], np.zeros((1, kt.nd)), np.zeros((1, 3)),
+                       np.array([[0.0, 0.0, 1.0]]), 0.0, False,
+                       _rod_shape(tr, lam, rates[:, 4] / length))
+        mm = ev.mass_matrix[0]
+        assert ev.momentum_shape is not None
+        p_shape.append(ev.momentum_shape[0])
     u = np.zeros(kt.n)
     u[:3] = y[4:7]
     u[3 + kt.gen_pos] = y[7 + nd:]
-    u[3 + kt.drv_pos] = old.ravel()[kt.flat][kt.drv_pos]
+    u[3 + kt.drv_pos] = old[:, :4].ravel()[kt.flat][kt.drv_pos]
     sel, drv = kt.sel, 3 + kt.drv_pos
-    p = (mm @ u)[sel] - mm[np.ix_(sel, drv)] @ new.ravel()[kt.flat][kt.drv_pos]
+    p = ((mm @ u + p_shape[0] - p_shape[1])[sel]
+         - mm[np.ix_(sel, drv)] @ new[:, :4].ravel()[kt.flat][kt.drv_pos])
     ug = np.linalg.solve(mm[np.ix_(sel, sel)], p)
     out = y.copy()
     out[4:7] = ug[:3]
@@ -1287,6 +1412,15 @@ class _Segment:
         self.k_ratef = t.kf * self.ratef
         self.moving = bool(np.any(self.ratef != 0.0))
 
+    def shape(self, t: float | FloatArray) -> _Shape | None:
+        """The bodies' mass distribution at ``t`` (scalar, or ``(K,)`` for a leading axis)
+        while rods extend, None when none has changed length in this step."""
+        s = self.seg
+        if s.lam0 is None or s.lam_rate is None:
+            return None
+        tt = np.asarray(t, dtype=float)[..., None]
+        return _rod_shape(self.tree, s.lam0 + s.lam_rate * (tt - s.t0), s.lam_rate)
+
     def _full(self, t: float, ef: FloatArray) -> tuple[FloatArray, FloatArray]:
         """Every joint coordinate ``(K, nb, 4)`` and the setpoints ``(nb, 4)`` at ``t``."""
         tr, s = self.tree, self.seg
@@ -1329,7 +1463,7 @@ class _Segment:
         ycol, zcol = _lvlh_columns(q)
         eta, ref = self._full(t, ef)
         ev = _evaluate(self.kt, eta, self.kinematic_rates(df), w0, zcol, self.omega,
-                       self.gravity)
+                       self.gravity, self.shape(t))
         if self.kt is not tr:
             sel = self.kt.sel
             ev = ev._replace(mass_matrix=ev.mass_matrix[:, sel][:, :, sel],
@@ -1390,11 +1524,12 @@ class _Segment:
         q0, q1, q2, q3 = q0 / norm, q1 / norm, q2 / norm, q3 / norm
         q = np.array((q0, q1, q2, q3))
         w0, ef, df = y[4:7], y[7:7 + nd], y[7 + nd:]
+        shape = self.shape(t)
         if self.kt is tr:
-            mj.position(q, w0, ef, df, self.omega, self.gravity)
+            mj.position(q, w0, ef, df, self.omega, self.gravity, shape)
         else:
             mj.position(q, w0, self.kinematic_coordinates(t, ef),
-                        self.kinematic_rates(df[None])[0], self.omega, self.gravity)
+                        self.kinematic_rates(df[None])[0], self.omega, self.gravity, shape)
         force = self.kf_ref - tr.kf * ef - tr.cf * df
         if self.moving:
             force += (t - self.seg.t0) * self.k_ratef
@@ -1592,8 +1727,7 @@ def simulate(
         sg = _Segment(it, omega, torques, kernel)
         tr = it.tree
         y = _prescribed_jump(sg, y, drives)
-        drives = {key: np.where(tr.free[i], 0.0, it.ref_rate[i])
-                  for i, key in enumerate(tr.ids, start=1)}
+        drives = _drives(sg)
         scale = _state_scale(tr, omega)
         y[:4] /= np.linalg.norm(y[:4])
         kwargs: dict[str, object] = {}
@@ -1673,6 +1807,7 @@ def _outputs(sg: _Segment, t: FloatArray, ys: FloatArray
     cg = np.empty((m, 3))
     cgv = np.empty((m, 3))
     eta_all = np.empty((m, tr.nb, 4))
+    h_shape = np.zeros((m, 3))
     refs = seg.ref0 + seg.ref_rate * (t - seg.t0)[:, None, None]
     for a in range(0, m, _OUTPUT_BATCH):
         b = min(m, a + _OUTPUT_BATCH)
@@ -1682,14 +1817,16 @@ def _outputs(sg: _Segment, t: FloatArray, ys: FloatArray
         eta_all[a:b] = eta
         _, zcol = _lvlh_columns(y[:, :4])
         ev = _evaluate(sg.kt, eta, sg.kinematic_rates(y[:, 7 + nd:]), y[:, 4:7], zcol, omega,
-                       False)
+                       False, sg.shape(t[a:b]))
         mm[a:b], cg[a:b], cgv[a:b] = ev.mass_matrix, ev.cg_m, ev.cg_velocity_m_s
+        if ev.momentum_shape is not None:
+            h_shape[a:b] = ev.momentum_shape[:, :3]
     q = ys[:, :4] / np.linalg.norm(ys[:, :4], axis=1, keepdims=True)
     c = dcm_from_quaternion(q)
     w0 = ys[:, 4:7]
     wr = w0 + omega * c[:, :, 1]
     u = np.concatenate([w0, sg.kinematic_rates(ys[:, 7 + nd:])], axis=1)
-    hb = np.einsum("kij,kj->ki", mm[:, :3], u)
+    hb = np.einsum("kij,kj->ki", mm[:, :3], u) + h_shape
     inertia = mm[:, :3, :3].copy()
     h_rel = hb - np.einsum("kij,kj->ki", inertia, w0)
     nadir = c[:, :, 2]
@@ -1727,7 +1864,7 @@ def _outputs(sg: _Segment, t: FloatArray, ys: FloatArray
         jac = (kin + spring
                - 0.5 * omega**2 * np.einsum("ki,kij,kj->k", n_hat, inertia, n_hat))
         if sg.gravity:
-            i_ref = _rest_matrix(tr, seg.ref0)[:3, :3]
+            i_ref = _rest_matrix(tr, seg.ref0, sg.shape(seg.t0))[:3, :3]
             jac += 0.5 * omega**2 * (3.0 * np.einsum("ki,kij,kj->k", nadir, inertia, nadir)
                                      - np.trace(inertia, axis1=1, axis2=2)
                                      + float(np.trace(i_ref)))
