@@ -51,7 +51,11 @@ class Limits:
     max_joint_steps: int = 2_000_000
     """Dynamic model: integration steps the joint stiffness implies over the run
     (:meth:`orbitwright.physics.multibody.MultibodySequence.implied_steps`)."""
-    sync_max_joint_steps: int = 20_000
+    sync_max_joint_steps: int = 60_000
+    """… answered synchronously with the MuJoCo kernel: about 5 s of CPU (the 10-body chain of
+    ``bench/bench_multibody.py`` costs ~90 µs per implied step)."""
+    sync_max_joint_steps_kane: int = 6_000
+    """… with the numpy (Kane) kernel, ten times dearer per step: the same ~5 s."""
 
 
 class LimitError(ValueError):
@@ -156,7 +160,7 @@ def prepare(plan: Plan, *, model: ModelName = "kinematic", torques: tuple[str, .
     bodies = 1
     if mbs is not None:
         bodies = mbs.max_bodies
-        _check_joints(mbs, t_end, limits, synchronous)
+        _check_joints(mbs, t_end, limits, synchronous, kernel)
     return Prepared(plan, model, tuple(torques), t_end, sample, orbit.rate_rad_s, period,
                     n_comp, bodies, kernel)
 
@@ -175,7 +179,7 @@ def _has_joints(plan: Plan) -> bool:
 
 
 def _check_joints(mbs: multibody.MultibodySequence, t_end: float, limits: Limits,
-                  synchronous: bool) -> None:
+                  synchronous: bool, kernel: str) -> None:
     """The dynamic model's limits: bodies, and the steps the joint stiffness implies."""
     nb = mbs.max_bodies
     if nb > limits.max_bodies:
@@ -192,9 +196,11 @@ def _check_joints(mbs: multibody.MultibodySequence, t_end: float, limits: Limits
         if nb > limits.sync_max_bodies:
             raise _past_budget("plan", f"{nb} bodies are past the synchronous budget of "
                                f"{limits.sync_max_bodies}")
-        if steps > limits.sync_max_joint_steps:
-            raise _past_budget("plan", f"{why}, past the synchronous budget of "
-                               f"{limits.sync_max_joint_steps}")
+        budget = (limits.sync_max_joint_steps_kane if kernel == "kane"
+                  else limits.sync_max_joint_steps)
+        if steps > budget:
+            raise _past_budget("plan", f"{why}, past the synchronous budget of {budget} "
+                               f"with the {kernel} kernel")
 
 
 def _present_counts(seq: ConstructionSequence) -> list[dict[str, Any]]:

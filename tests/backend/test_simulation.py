@@ -1,0 +1,39 @@
+"""orbitwright.simulation: the synchronous budget of the dynamic model depends on the kernel."""
+
+from __future__ import annotations
+
+import pytest
+from orbitwright import simulation
+from orbitwright.plan.schema import Plan
+
+from tests.backend.api.test_simulations_dynamic import PERIOD_S, plan
+
+
+def _stiff_plan() -> Plan:
+    """The two-appendage plan with 1 N/m slides: about 13,000 implied steps over two orbits."""
+    doc = plan()
+    for part in doc["components"][1:]:
+        part["joint"]["stiffness"]["translation_n_m"] = 1.0
+    return Plan.model_validate(doc)
+
+
+def test_the_synchronous_joint_budget_follows_the_kernel() -> None:
+    """~13,000 implied steps: inside MuJoCo's synchronous budget (60,000), past the Kane
+    kernel's (6,000, the same ~5 s at ten times the cost per step), which then points to the
+    job API; the job API takes it with either kernel."""
+    p = _stiff_plan()
+    kw = {"model": "dynamic", "t_end_s": 2 * PERIOD_S}
+    prepared = simulation.prepare(p, synchronous=True, **kw)  # type: ignore[arg-type]
+    assert prepared.kernel == "mujoco"
+    with pytest.raises(simulation.LimitError) as err:
+        simulation.prepare(p, synchronous=True, kernel="kane", **kw)  # type: ignore[arg-type]
+    assert err.value.use_jobs and err.value.field == "plan"
+    assert "about 12949 integration steps" in err.value.message
+    assert "past the synchronous budget of 6000 with the kane kernel" in err.value.message
+    assert simulation.prepare(p, kernel="kane", **kw).kernel == "kane"  # type: ignore[arg-type]
+
+
+def test_an_unknown_kernel_names_the_option() -> None:
+    with pytest.raises(simulation.LimitError) as err:
+        simulation.prepare(_stiff_plan(), model="dynamic", kernel="rk4")
+    assert err.value.field == "kernel" and "mujoco, kane" in err.value.message
