@@ -20,6 +20,7 @@ from orbitwright.physics import multibody as mb
 from orbitwright.physics.torques import GravityGradient, TorqueContext
 
 from tests.backend.physics.helpers import OMEGA_1000_KM
+from tests.backend.physics.test_multibody import _chain as chain
 
 OM = OMEGA_1000_KM
 PERIOD = 2.0 * math.pi / OM
@@ -53,14 +54,8 @@ def _branched(soften: float = 1.0) -> tuple[dict[str, mp.Body], dict[str, mb.Joi
 
 
 def _chain(n: int = 6) -> tuple[dict[str, mp.Body], dict[str, mb.Joint]]:
-    initial: dict[str, mp.Body] = {"base": mp.box(5.0e3, [0.0, 0.0, 0.0], [6.0, 8.0, 4.0])}
-    joints: dict[str, mb.Joint] = {}
-    for i in range(n):
-        z0 = 2.0 + 10.0 * i
-        initial[f"s{i}"] = mp.box(200.0, [1.0, 0.5, z0 + 5.0], [2.0, 3.0, 10.0])
-        joints[f"s{i}"] = mb.Joint(mb.BASE if i == 0 else f"s{i - 1}", np.array([0.0, 0.0, z0]),
-                                   np.array([0.3, 0.0, 1.0]), np.full(4, 8.0), np.full(4, 0.5))
-    return initial, joints
+    """``n`` boxes on a chain, every coordinate compliant (test_multibody's, damped)."""
+    return chain(n, 8.0, 0.5)
 
 
 def _segments(initial: dict[str, mp.Body], joints: dict[str, mb.Joint],
