@@ -83,3 +83,12 @@ export function describePath(path: string): string {
   }
   return words.join(" › ");
 }
+
+/** A 422's messages in one line, each prefixed with the plan field it names in words
+ * ("component 1 › joint › parent: unknown parent …"). */
+export function describeErrors(details: ErrorDetail[]): string {
+  return details.map((d) => {
+    const p = fieldPath(d.loc);
+    return p ? `${describePath(p)}: ${d.msg}` : d.msg;
+  }).join("; ");
+}

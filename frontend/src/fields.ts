@@ -2,7 +2,10 @@
 // planner types. Pure: the editor builds inputs from these definitions.
 import type { ActionKind, Shape } from "./types";
 
-export type FieldType = "number" | "text" | "id" | "vec3" | "vec2" | "axis" | "path" | "tensor";
+export type FieldType =
+  | "number" | "text" | "id" | "vec3" | "vec2" | "axis" | "path" | "tensor"
+  // a joint's parent (a select), a spring constant that may be locked (null), three of them
+  | "parent" | "stiffness" | "stiffness3";
 
 export interface FieldDef {
   key: string;
@@ -15,6 +18,7 @@ export interface FieldDef {
 }
 
 const XYZ = ["x", "y", "z"];
+const LOCKED_HINT = "> 0, or locked (empty): rigid, follows its drive";
 const RPY = ["roll", "pitch", "yaw"];
 
 export const COMMON_COMPONENT_FIELDS: FieldDef[] = [
@@ -68,6 +72,17 @@ export const ACTION_FIELDS: Record<ActionKind, FieldDef[]> = {
   ],
   wait: [{ key: "duration_s", label: "duration", type: "number", unit: "s" }],
 };
+
+/** The fields of a component's joint (the dynamic model), keys relative to `joint`. */
+export const JOINT_FIELDS: FieldDef[] = [
+  { key: "parent", label: "parent", type: "parent", hint: "base: the base body (the parts without a joint)" },
+  { key: "anchor_m", label: "anchor (pivot)", type: "vec3", unit: "m", axes: XYZ },
+  { key: "axis", label: "slide axis", type: "axis", hint: "x, -y, z … or a vector" },
+  { key: "stiffness.translation_n_m", label: "slide stiffness", type: "stiffness", unit: "N/m", hint: LOCKED_HINT },
+  { key: "stiffness.rotation_n_m_rad", label: "hinge stiffness", type: "stiffness3", unit: "N·m/rad", axes: XYZ, hint: LOCKED_HINT },
+  { key: "damping.translation_n_s_m", label: "slide damping", type: "number", unit: "N·s/m", hint: "≥ 0; 0: no damper" },
+  { key: "damping.rotation_n_m_s_rad", label: "hinge damping", type: "vec3", unit: "N·m·s/rad", axes: XYZ, hint: "≥ 0; 0: no damper" },
+];
 
 export const ACTION_TITLES: Record<ActionKind, string> = {
   add: "add a part", remove: "remove a part", move: "move a part", extend: "extend a rod",
@@ -123,4 +138,16 @@ export function parseTensor(text: string): Parsed<[number, number, number][]> {
   if (!r.ok) return r;
   if (r.value.length !== 3) return { ok: false, message: "three rows of three numbers" };
   return r;
+}
+
+/** A joint's spring constant: empty is null (the coordinate is locked), else a number (the
+ * API says whether it is > 0). */
+export function parseStiffness(text: string): Parsed<number | null> {
+  const t = text.trim();
+  if (t === "" || /^locked$/i.test(t)) return { ok: true, value: null };
+  return parseNumber(t);
+}
+
+export function formatStiffness(v: unknown): string {
+  return typeof v === "number" ? String(v) : "";
 }

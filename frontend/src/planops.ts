@@ -1,6 +1,6 @@
 // Edits of a plan as pure functions: each returns a new plan and leaves its input untouched
 // (the parts it does not change are shared, so undo keeps cheap snapshots).
-import type { Action, ActionKind, Component, Plan, Shape, Step, Vec3 } from "./types";
+import type { Action, ActionKind, Component, Joint, Plan, Shape, Step, Vec3 } from "./types";
 
 type Path = (string | number)[];
 
@@ -108,6 +108,34 @@ export function defaultComponent(shape: Shape, id: string): Component {
         inertia_kg_m2: [[1000, 0, 0], [0, 1000, 0], [0, 0, 1000]],
       };
   }
+}
+
+/** The spring constant a locked joint coordinate gets when it is unlocked (N/m or N·m/rad),
+ * unless the planner had typed one before. */
+export const UNLOCKED_STIFFNESS = 1000;
+
+/** A new joint for `c`: on the base body, pivot at the part's position (a rod's start),
+ * sliding along z, every coordinate locked and undamped — rigid until a stiffness is given. */
+export function defaultJoint(c: Component): Joint {
+  const at = c.shape === "rod" ? c.start_m : c.position_m;
+  return {
+    parent: "base",
+    anchor_m: [at[0], at[1], at[2]],
+    axis: "z",
+    stiffness: { translation_n_m: null, rotation_n_m_rad: [null, null, null] },
+    damping: { translation_n_s_m: 0, rotation_n_m_s_rad: [0, 0, 0] },
+  };
+}
+
+/** What the joint of the component at editor path `base` ("components.2" or
+ * "steps.1.actions.0.component") may hang on: "base" and the other components — those of the
+ * structure at t = 0 for a part of it, every component the plan defines for an added one. */
+export function jointParents(plan: Plan, base: string): string[] {
+  const own = getIn(plan, `${base}.id`);
+  const ids = base.startsWith("components.") ? plan.components.map((c) => c.id) : componentIds(plan);
+  const out = ["base"];
+  for (const id of ids) if (id !== own && !out.includes(id)) out.push(id);
+  return out;
 }
 
 /** A new action of `kind`, filled in from the plan where it can be (the first component). */

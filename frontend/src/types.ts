@@ -15,10 +15,31 @@ export interface InitialAttitude {
   rates_deg_s: Vec3;
 }
 
+/** Spring constants of a joint's slide and three hinges; null locks a coordinate (rigid). */
+export type JointStiffnessValue = number | null;
+export interface JointStiffness {
+  translation_n_m: JointStiffnessValue;
+  rotation_n_m_rad: [JointStiffnessValue, JointStiffnessValue, JointStiffnessValue];
+}
+/** Damper constants (≥ 0); the backend defaults missing ones to 0. */
+export interface JointDamping {
+  translation_n_s_m?: number;
+  rotation_n_m_s_rad?: Vec3;
+}
+/** A compliant joint to the parent (the dynamic model; plan/schema.py class Joint). */
+export interface Joint {
+  parent: string;
+  anchor_m: Vec3;
+  axis: Axis;
+  stiffness: JointStiffness;
+  damping?: JointDamping;
+}
+
 interface ComponentBase {
   id: string;
   mass_kg: number;
   label?: string | null;
+  joint?: Joint | null;
 }
 export interface PointComponent extends ComponentBase { shape: "point"; position_m: Vec3 }
 export interface RodComponent extends ComponentBase { shape: "rod"; start_m: Vec3; end_m: Vec3 }
@@ -169,9 +190,13 @@ export interface SimulationJob {
   id: string; status: SimStatus; progress: number; error: string | null;
   result: SimulationDocument | null;
 }
+export type SimulationModel = "rigid" | "kinematic" | "dynamic";
+export type SimulationKernel = "mujoco" | "kane";
 export interface SimulationOptions {
-  model: "rigid" | "kinematic";
+  model: SimulationModel;
   torques: string[];
   t_end_s?: number | null;
   sample_s?: number | null;
+  /** dynamic model only */
+  kernel?: SimulationKernel;
 }

@@ -3,19 +3,22 @@
 // Fields commit on "change" (Enter or leaving the field) and the plan is re-analysed at once;
 // the API's 422s come back located and are shown under the field they name. Steps and
 // actions are added, duplicated, deleted and reordered with buttons (keyboard) or by dragging
-// their handle.
+// their handle. A component (at t = 0 or in an add action) can get a joint — parent, pivot,
+// axis, springs and dampers of its slide and three hinges — for the dynamic model; a spring
+// constant is a number or locked (null: the coordinate is rigid).
 import type { App } from "../app";
 import { describePath, nearestShown } from "../errors";
 import {
-  ACTION_FIELDS, ACTION_TITLES, COMMON_COMPONENT_FIELDS, SHAPE_FIELDS, formatAxis, formatPoints,
-  parseAxis, parseNumber, parsePoints, parseTensor, type FieldDef, type Parsed,
+  ACTION_FIELDS, ACTION_TITLES, COMMON_COMPONENT_FIELDS, JOINT_FIELDS, SHAPE_FIELDS, formatAxis,
+  formatPoints, formatStiffness, parseAxis, parseNumber, parsePoints, parseStiffness, parseTensor,
+  type FieldDef, type Parsed,
 } from "../fields";
 import { clear, fieldId, h } from "../dom";
 import { duration, num, percent } from "../format";
 import {
-  addAction, addComponent, addStep, componentIds, deleteAction, deleteComponent, deleteStep,
-  duplicateAction, duplicateComponent, duplicateStep, getIn, moveAction, moveComponent, moveStep,
-  remapIndex, setIn, transferAction,
+  UNLOCKED_STIFFNESS, addAction, addComponent, addStep, componentIds, defaultJoint, deleteAction,
+  deleteComponent, deleteStep, duplicateAction, duplicateComponent, duplicateStep, getIn,
+  jointParents, moveAction, moveComponent, moveStep, remapIndex, setIn, transferAction,
 } from "../planops";
 import { timeline } from "../status";
 import type { Action, ActionKind, Component, Plan, Shape, Status } from "../types";
@@ -27,6 +30,9 @@ export class Editor {
   private expanded = new Set<number>();
   private componentsOpen = false;
   private localErrors = new Map<string, string>();
+  /** The last spring constant typed for a joint coordinate (editor path), given back when the
+   * planner unlocks it again. */
+  private lastStiffness = new Map<string, number>();
   private dragging: { type: "step" | "action" | "component"; step: number; index: number } | null = null;
 
   constructor(private readonly root: HTMLElement, private readonly app: App) {
@@ -128,7 +134,38 @@ export class Editor {
   private componentFields(c: Component, base: string): HTMLElement {
     const defs = [...COMMON_COMPONENT_FIELDS, ...SHAPE_FIELDS[c.shape]];
     return h("div", { class: "fields" },
-      ...defs.map((d) => this.field(`${base}.${d.key}`, d, (c as unknown as Record<string, unknown>)[d.key])));
+      ...defs.map((d) => this.field(`${base}.${d.key}`, d, (c as unknown as Record<string, unknown>)[d.key])),
+      this.jointSection(c, base));
+  }
+
+  /** The component's joint: its fields and a button to remove it, or a button to add one. */
+  private jointSection(c: Component, base: string): HTMLElement {
+    const path = `${base}.joint`;
+    const id = fieldId(path);
+    const err = h("div", { class: "field-error", id: `${id}-err`, "aria-live": "polite" });
+    const joint = c.joint;
+    if (!joint) {
+      return h("div", { class: "joint joint-none", id, dataset: { field: path } },
+        h("button", {
+          type: "button", id: `${id}-add`, "aria-label": `add a joint to component ${c.id}`,
+          onclick: () => {
+            const cur = getIn(this.app.plan, base) as Component;
+            this.structural(setIn(this.app.plan, path, defaultJoint(cur)));
+          },
+        }, "Add a joint"),
+        h("small", { class: "hint" }, " dynamic model: hang this part on a compliant joint"),
+        err);
+    }
+    const fallback = defaultJoint(c);
+    return h("fieldset", { class: "joint", id, dataset: { field: path }, "aria-describedby": `${id}-err` },
+      h("legend", {}, "joint (dynamic model) ",
+        h("button", {
+          type: "button", class: "small danger", id: `${id}-remove`, "aria-label": `remove the joint of component ${c.id}`,
+          onclick: () => this.structural(setIn(this.app.plan, path, undefined)),
+        }, "remove joint")),
+      h("div", { class: "fields" }, ...JOINT_FIELDS.map((d) =>
+        this.field(`${path}.${d.key}`, d, getIn(joint, d.key) ?? getIn(fallback, d.key)))),
+      err);
   }
 
   private stepsSection(plan: Plan): HTMLElement {
@@ -358,6 +395,34 @@ export class Editor {
         control = input;
         break;
       }
+      case "parent": {
+        const compBase = path.replace(/\.joint\.parent$/, "");
+        const sel = h("select", { id, dataset: { path }, "aria-describedby": `${id}-err` });
+        // the ids may have changed since the form was drawn: list them afresh on focus
+        const fill = () => {
+          const cur = String(getIn(this.app.plan, path) ?? value ?? "base");
+          const ids = jointParents(this.app.plan, compBase);
+          if (!ids.includes(cur)) ids.push(cur);
+          clear(sel);
+          sel.append(...ids.map((x) => h("option", { value: x }, x === "base" ? "base (the base body)" : x)));
+          sel.value = cur;
+        };
+        fill();
+        sel.addEventListener("focus", fill);
+        sel.addEventListener("change", () => this.setField(path, sel.value));
+        control = sel;
+        break;
+      }
+      case "stiffness": {
+        control = this.stiffnessEntry(path, path, d, null, value);
+        break;
+      }
+      case "stiffness3": {
+        const vals = Array.isArray(value) ? (value as unknown[]) : [null, null, null];
+        control = h("span", { class: "vec stiffness", id, role: "group", "aria-label": `${d.label}${d.unit ? ` (${d.unit})` : ""}`, "aria-describedby": `${id}-err` },
+          ...[0, 1, 2].map((j) => this.stiffnessEntry(`${path}.${j}`, path, d, j, vals[j])));
+        break;
+      }
       case "path":
       case "tensor": {
         const fmt = formatPoints(value);
@@ -371,6 +436,46 @@ export class Editor {
       label, control,
       d.hint && d.type !== "axis" ? h("small", { class: "hint" }, d.hint) : null,
       h("div", { class: "field-error", id: `${id}-err`, "aria-live": "polite" }));
+  }
+
+  /** One spring constant of a joint: a number, or locked (null) — by its checkbox or by
+   * leaving the number empty. `index` is its entry in a triple at `path`, null for a scalar. */
+  private stiffnessEntry(sub: string, path: string, d: FieldDef, index: number | null, value: unknown): HTMLElement {
+    const axis = index === null ? "" : ` ${d.axes?.[index] ?? index}`;
+    const what = `${d.label}${axis}${d.unit ? ` (${d.unit})` : ""}`;
+    const locked = typeof value !== "number";
+    if (!locked) this.lastStiffness.set(sub, value as number);
+    const input = h("input", {
+      id: fieldId(sub), type: "text", inputmode: "decimal", value: formatStiffness(value), placeholder: "locked",
+      "aria-label": what, dataset: { path: sub }, "aria-describedby": index === null ? `${fieldId(path)}-err` : undefined,
+    });
+    const box = h("input", { type: "checkbox", id: `${fieldId(sub)}-locked`, checked: locked, "aria-label": `${what} locked` });
+    const commit = (v: number | null) => {
+      input.value = formatStiffness(v);
+      box.checked = v === null;
+      if (v !== null) this.lastStiffness.set(sub, v);
+      this.localErrors.delete(path);
+      if (index === null) { this.setField(path, v); return; }
+      const cur = getIn(this.app.plan, path);
+      const arr = Array.isArray(cur) ? (cur as (number | null)[]).slice() : [null, null, null];
+      arr[index] = v;
+      this.setField(path, arr);
+    };
+    input.addEventListener("change", () => {
+      const p = parseStiffness(input.value);
+      if (!p.ok) { this.localErrors.set(path, `${p.message} (empty: locked)`); this.showErrors(); return; }
+      commit(p.value);
+    });
+    box.addEventListener("change", () => {
+      if (box.checked) { commit(null); return; }
+      commit(this.lastStiffness.get(sub) ?? UNLOCKED_STIFFNESS);
+      input.focus();
+      input.select();
+    });
+    return h("span", { class: "vec-entry stiffness-entry" },
+      index === null ? null : h("span", { class: "axis", "aria-hidden": "true" }, d.axes?.[index] ?? ""),
+      input,
+      h("label", { class: "check lock", for: box.id, title: "locked: rigid, the coordinate follows its drive" }, box, "locked"));
   }
 
   /** After a field edit: the names shown in the step and component headers. */
@@ -429,16 +534,22 @@ export class Editor {
     const summary = document.getElementById("error-summary");
     const items: HTMLElement[] = [];
     for (const [p, msgs] of all) {
-      const shown = nearestShown(p, (q) => document.getElementById(fieldId(q)) !== null);
+      // the message goes under the nearest field with an error line; the entry it names (one
+      // number of a vector, say) is marked when it has its own input
+      const shown = nearestShown(p, (q) => document.getElementById(`${fieldId(q)}-err`) !== null);
+      const exact = nearestShown(p, (q) => document.getElementById(fieldId(q)) !== null);
       const target = shown ? document.getElementById(fieldId(shown)) : null;
+      const entry = exact && exact !== shown ? document.getElementById(fieldId(exact)) : null;
       const err = shown ? document.getElementById(`${fieldId(shown)}-err`) : null;
-      if (err) err.textContent = msgs.join("; ");
+      if (err) err.textContent = [err.textContent, ...msgs].filter(Boolean).join("; ");
       target?.setAttribute("aria-invalid", "true");
-      target?.querySelectorAll("input").forEach((i) => i.setAttribute("aria-invalid", "true"));
+      if (entry?.matches("input,select,textarea")) entry.setAttribute("aria-invalid", "true");
+      else target?.querySelectorAll("input[type=text],select,textarea").forEach((i) => i.setAttribute("aria-invalid", "true"));
+      const focusTarget = entry ?? target;
       items.push(h("li", {}, h("a", { href: `#${shown ? fieldId(shown) : "plan-h"}`, onclick: (e: Event) => {
         e.preventDefault();
-        const el = shown ? document.getElementById(fieldId(shown)) : null;
-        const focusable = el?.matches("input,textarea,select") ? el : el?.querySelector<HTMLElement>("input,textarea");
+        const el = focusTarget;
+        const focusable = el?.matches("input,textarea,select") ? el : el?.querySelector<HTMLElement>("input,textarea,select");
         focusable?.focus();
         el?.scrollIntoView({ block: "center" });
       } }, describePath(p)), `: ${msgs.join("; ")}`));

@@ -1,13 +1,14 @@
-// Simulation: choose the model and the torques, run the plan as a job
-// (POST /api/v1/simulations), watch its progress, cancel it, and plot roll, pitch and yaw,
-// rates, the inertia history, the principal-axis offset and the torques against time in
-// orbits; export CSV (the API's) and PNG (each plot).
+// Simulation: choose the model (and, for the dynamic one, the kernel) and the torques, run the
+// plan as a job (POST /api/v1/simulations), watch its progress, cancel it, and plot roll, pitch
+// and yaw, rates, the inertia history, the principal-axis offset, the torques and — when the
+// result has joint columns — the joints' deflections against time in orbits; export CSV (the
+// API's) and PNG (each plot).
 import Plotly from "plotly.js-dist-min";
 import { ApiError, api } from "../api";
 import type { App } from "../app";
 import { clear, h } from "../dom";
-import { num } from "../format";
-import { seriesOf } from "../simseries";
+import { describeErrors } from "../errors";
+import { KERNELS, MODELS, runNote, seriesOf, simulationOptions } from "../simseries";
 import type { SimulationDocument, SimulationJob } from "../types";
 import type { Viewer3D } from "./viewer3d";
 
@@ -19,6 +20,8 @@ const PLOTS: [string, string, string][] = [
   ["inertia", "Inertia about the system CG", "kg·m²"],
   ["offset", "Principal-axis offset", "deg"],
   ["torques", "External torques (body axes)", "N·m"],
+  ["joints", "Joint deflections (hinges about the joint's x, y, z)", "deg"],
+  ["joint_slides", "Joint deflections (slides along the joint axis)", "m"],
 ];
 
 export class SimulationView {
@@ -32,15 +35,20 @@ export class SimulationView {
   private readonly runButton: HTMLButtonElement;
   private readonly cancelButton: HTMLButtonElement;
   private readonly message: HTMLElement;
+  private readonly modelSelect: HTMLSelectElement;
+  private readonly kernelField: HTMLElement;
 
   constructor(private readonly root: HTMLElement, private readonly app: App, private readonly viewer: Viewer3D) {
     this.runButton = h("button", { type: "submit", id: "sim-run" }, "Run simulation");
     this.cancelButton = h("button", { type: "button", id: "sim-cancel", disabled: true, onclick: () => void this.cancel() }, "Cancel");
+    this.modelSelect = h("select", { id: "sim-model", onchange: () => this.showKernel() },
+      ...MODELS.map(([v, label]) => h("option", { value: v }, label)));
+    this.kernelField = h("div", { class: "field", id: "sim-kernel-field", hidden: true },
+      h("label", { for: "sim-kernel" }, "kernel ", h("span", { class: "unit" }, "(what evaluates the equations of motion)")),
+      h("select", { id: "sim-kernel" }, ...KERNELS.map(([v, label]) => h("option", { value: v }, label))));
     this.form = h("form", { class: "sim-form", id: "sim-form" },
-      h("div", { class: "field" }, h("label", { for: "sim-model" }, "model"),
-        h("select", { id: "sim-model" },
-          h("option", { value: "kinematic" }, "kinematic: the steps drive I(t) and h(t)"),
-          h("option", { value: "rigid" }, "rigid: the structure as at t = 0"))),
+      h("div", { class: "field" }, h("label", { for: "sim-model" }, "model"), this.modelSelect),
+      this.kernelField,
       h("fieldset", {}, h("legend", {}, "torques (none: torque-free)"),
         ...TORQUES.map(([k, label]) => h("label", { class: "check" },
           h("input", { type: "checkbox", name: "torque", value: k, checked: true, id: `sim-torque-${k}` }), ` ${label}`))),
@@ -78,23 +86,20 @@ export class SimulationView {
     this.root.dataset.available = "false";
   }
 
-  private options(): { ok: true; value: Record<string, unknown> } | { ok: false; message: string } {
-    const model = (document.getElementById("sim-model") as HTMLSelectElement).value;
-    const torques = [...this.form.querySelectorAll<HTMLInputElement>("input[name=torque]:checked")].map((i) => i.value);
-    const tEnd = (document.getElementById("sim-t-end") as HTMLInputElement).value.trim();
-    const sample = (document.getElementById("sim-sample") as HTMLInputElement).value.trim();
-    const out: Record<string, unknown> = { model, torques };
-    if (tEnd) {
-      const v = Number(tEnd);
-      if (!(v > 0)) return { ok: false, message: "end time: a positive number of hours" };
-      out.t_end_s = v * 3600;
-    }
-    if (sample) {
-      const v = Number(sample);
-      if (!(v > 0)) return { ok: false, message: "output spacing: a positive number of seconds" };
-      out.sample_s = v;
-    }
-    return { ok: true, value: out };
+  /** The kernel select is there for the dynamic model only. */
+  private showKernel(): void {
+    this.kernelField.hidden = this.modelSelect.value !== "dynamic";
+  }
+
+  private options() {
+    const value = (id: string) => (document.getElementById(id) as HTMLInputElement | HTMLSelectElement).value;
+    return simulationOptions({
+      model: this.modelSelect.value,
+      kernel: value("sim-kernel"),
+      torques: [...this.form.querySelectorAll<HTMLInputElement>("input[name=torque]:checked")].map((i) => i.value),
+      tEndHours: value("sim-t-end"),
+      sampleS: value("sim-sample"),
+    });
   }
 
   async run(): Promise<void> {
@@ -107,11 +112,12 @@ export class SimulationView {
     this.runButton.disabled = true;
     this.cancelButton.disabled = false;
     try {
-      this.job = await api.submitSimulation(this.app.plan, opts.value as never);
+      this.job = await api.submitSimulation(this.app.plan, opts.value);
       this.timer = window.setInterval(() => void this.poll(), 250);
     } catch (e) {
       this.finish();
-      this.message.textContent = e instanceof ApiError ? e.message : String(e);
+      this.message.textContent = e instanceof ApiError
+        ? (e.details.length ? describeErrors(e.details) : e.message) : String(e);
     }
   }
 
@@ -189,7 +195,7 @@ export class SimulationView {
     this.exports.append(
       h("a", { class: "button", href: api.simulationCsvUrl(jobId), download: "simulation.csv", id: "sim-csv" }, "Export CSV"),
       h("button", { type: "button", id: "sim-3d", onclick: () => void this.viewer.showAttitude(doc) }, "Show this attitude in the 3D view"),
-      h("span", { class: "note" }, `${doc.model}, ${doc.torques.join(", ") || "torque-free"} · ${doc.integrator.method} rtol ${num(doc.integrator.rtol)} · ${r.t_s.length} samples to ${num(doc.t_end_s / doc.orbit_period_s, 3)} orbits`),
+      h("span", { class: "note", id: "sim-note" }, runNote(doc)),
     );
     for (const [key, title, unit] of PLOTS) {
       const list = series[key];

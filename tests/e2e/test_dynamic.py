@@ -1,0 +1,96 @@
+"""The dynamic model from the dashboard: edit a part's joint, run it, see its deflections."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any
+
+from playwright.sync_api import Page, expect
+
+from tests.e2e.conftest import artifact, open_dashboard, wait_for_new_analysis
+
+
+def _jointed_plan() -> dict[str, Any]:
+    """A base body and an arm on a joint: hinge y sprung and damped, the rest locked; tilted
+    2° in pitch so that the arm swings."""
+    return {
+        "schema_version": 1,
+        "name": "arm on a joint",
+        "orbit": {"altitude_km": 1000},
+        "initial_attitude": {"angles_deg": [0, 2, 0], "rates_deg_s": [0, 0, 0]},
+        "components": [
+            {"id": "base", "shape": "box", "mass_kg": 10000, "position_m": [0, 0, 0],
+             "size_m": [20, 30, 10]},
+            {"id": "arm", "shape": "point", "mass_kg": 500, "position_m": [0, 0, 20],
+             "joint": {"parent": "base", "anchor_m": [0, 0, 5], "axis": "z",
+                       "stiffness": {"translation_n_m": None,
+                                     "rotation_n_m_rad": [None, 50, None]},
+                       "damping": {"translation_n_s_m": 0, "rotation_n_m_s_rad": [0, 5, 0]}}},
+        ],
+        "steps": [{"name": "settle", "actions": [{"kind": "wait", "duration_s": 600}]}],
+    }
+
+
+def _import(page: Page, plan: dict[str, Any], tmp_path: Path) -> None:
+    path = tmp_path / "jointed.json"
+    path.write_text(json.dumps(plan))
+    seq = str(page.evaluate("document.body.dataset.analysisSeq"))
+    page.set_input_files("#import-file", str(path))
+    wait_for_new_analysis(page, seq)
+    expect(page.locator("#plan-title")).to_contain_text(plan["name"])
+
+
+def test_a_joint_is_edited_and_simulated_with_the_dynamic_model(
+        page: Page, dashboard: str, tmp_path: Path) -> None:
+    open_dashboard(page, dashboard, "?tab=simulation")
+    _import(page, _jointed_plan(), tmp_path)
+
+    # the joint in the editor: parent, and hinge x locked until a stiffness is typed
+    page.click("#components > summary")
+    expect(page.locator("#f-components_1_joint_parent")).to_have_value("base")
+    hinge_x = page.locator("#f-components_1_joint_stiffness_rotation_n_m_rad_0")
+    locked_x = page.locator("#f-components_1_joint_stiffness_rotation_n_m_rad_0-locked")
+    expect(hinge_x).to_have_value("")
+    expect(locked_x).to_be_checked()
+    seq = str(page.evaluate("document.body.dataset.analysisSeq"))
+    hinge_x.fill("40")
+    hinge_x.press("Tab")
+    wait_for_new_analysis(page, seq)
+    expect(locked_x).not_to_be_checked()
+    expect(page.locator("#error-summary")).to_be_hidden()
+    expect(page.locator("#f-components_0_joint-add")).to_be_visible()  # the base has none
+
+    # the kernel select is there for the dynamic model only, MuJoCo by default
+    kernel_field = page.locator("#sim-kernel-field")
+    expect(kernel_field).to_be_hidden()
+    page.select_option("#sim-model", "dynamic")
+    expect(kernel_field).to_be_visible()
+    expect(page.locator("#sim-kernel")).to_have_value("mujoco")
+    expect(page.locator("#sim-kernel option[value=kane]")).to_contain_text("~10× slower")
+    page.fill("#sim-t-end", "0.5")
+    with page.expect_request(lambda r: r.method == "POST"
+                             and r.url.endswith("/api/v1/simulations")) as sent:
+        page.click("#sim-run")
+    body = sent.value.post_data_json
+    assert body["options"] == {"model": "dynamic", "torques": ["gravity_gradient"],
+                               "t_end_s": 1800, "kernel": "mujoco"}
+    assert body["plan"]["components"][1]["joint"] == {
+        "parent": "base", "anchor_m": [0, 0, 5], "axis": "z",
+        "stiffness": {"translation_n_m": None, "rotation_n_m_rad": [40, 50, None]},
+        "damping": {"translation_n_s_m": 0, "rotation_n_m_s_rad": [0, 5, 0]}}
+
+    page.wait_for_function(
+        "['done', 'failed', 'cancelled'].includes("
+        "document.getElementById('panel-simulation').dataset.status)", timeout=25_000)
+    expect(page.locator("#sim-message")).to_have_text("")
+    expect(page.locator("#panel-simulation")).to_have_attribute("data-status", "done")
+    expect(page.locator("#sim-note")).to_contain_text("kernel mujoco")
+    expect(page.locator("#sim-plot-joints .main-svg").first).to_be_visible()
+    expect(page.locator("#sim-plot-joint_slides .main-svg").first).to_be_visible()
+    traces = page.evaluate("document.getElementById('sim-plot-joints').data.map(t => t.name)")
+    assert traces == ["arm hinge x", "arm hinge y", "arm hinge z"]
+    # the arm swings about hinge y: the plotted deflection is the API's, and it moves
+    pitch = page.evaluate("document.getElementById('sim-plot-joints').data[1].y")
+    assert max(abs(v) for v in pitch) > 1e-3
+    page.locator("#panel-simulation").screenshot(path=artifact("e2e-dynamic.png"))
