@@ -37,3 +37,26 @@ def test_an_unknown_kernel_names_the_option() -> None:
     with pytest.raises(simulation.LimitError) as err:
         simulation.prepare(_stiff_plan(), model="dynamic", kernel="rk4")
     assert err.value.field == "kernel" and "mujoco, kane" in err.value.message
+
+
+def test_a_fast_initial_tumble_is_bounded_by_the_steps_it_implies() -> None:
+    """A finite but absurd initial rate (Schemathesis found 1e7 deg/s: a synchronous request
+    that would have run for days) is refused by the steps it implies, naming the field; a
+    brisk 10 deg/s tumble over 2 orbits (~7,000 steps at 20 a turn) stays synchronous, over 25
+    orbits it goes to the job API."""
+    doc = Plan.model_validate({"name": "tumble", "orbit": {"altitude_km": 1000.0}, "components": [
+        {"id": "b", "shape": "box", "mass_kg": 100.0, "position_m": [0, 0, 0],
+         "size_m": [1, 2, 3]}], "steps": [],
+        "initial_attitude": {"rates_deg_s": [1.0e7, 0.0, 0.0]}})
+    with pytest.raises(simulation.LimitError) as err:
+        simulation.prepare(doc, model="rigid", t_end_s=1000.0)
+    assert err.value.field == "plan.initial_attitude.rates_deg_s" and not err.value.use_jobs
+    assert "implies about" in err.value.message and "above the limit of 2000000" \
+        in err.value.message
+    brisk = doc.model_copy(update={"initial_attitude": doc.initial_attitude.model_copy(
+        update={"rates_deg_s": (0.0, 10.0, 0.0)})})
+    p = simulation.prepare(brisk, model="rigid", synchronous=True, t_end_s=2 * PERIOD_S)
+    assert 6000 < simulation.rate_steps(brisk, p.t_end_s, p.orbit_rate_rad_s) < 8000
+    with pytest.raises(simulation.LimitError) as err:
+        simulation.prepare(brisk, model="rigid", synchronous=True, t_end_s=25 * PERIOD_S)
+    assert err.value.use_jobs and "synchronous budget of 60000" in err.value.message

@@ -15,7 +15,7 @@ import io
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any, Literal
+from typing import Any, Final, Literal
 
 import numpy as np
 
@@ -56,10 +56,28 @@ class Limits:
     ``bench/bench_multibody.py`` costs ~90 µs per implied step)."""
     sync_max_joint_steps_kane: int = 6_000
     """… with the numpy (Kane) kernel, ten times dearer per step: the same ~5 s."""
+    max_rate_steps: int = 2_000_000
+    """Every model: integration steps the initial tumble implies over the run
+    (:func:`rate_steps`); a rate the plan allows can still ask for billions of steps."""
+    sync_max_rate_steps: int = 60_000
+
+
+RATE_STEPS_PER_TURN: Final = 20
+"""Integration steps per turn of the initial tumble counted by :func:`rate_steps`."""
+
+
+def rate_steps(plan: Plan, t_end_s: float, orbit_rate_rad_s: float) -> int:
+    """Integration steps a run to ``t_end_s`` needs to follow the plan's initial tumble:
+    :data:`RATE_STEPS_PER_TURN` per turn at the inertial rate |ω_rel| + Ω (an estimate of the
+    same kind as the joints' :meth:`~orbitwright.physics.multibody.MultibodySequence.
+    implied_steps`; at least one)."""
+    w = math.radians(math.hypot(*plan.initial_attitude.rates_deg_s)) + orbit_rate_rad_s
+    return max(1, math.ceil(t_end_s * w / (2.0 * math.pi) * RATE_STEPS_PER_TURN))
 
 
 class LimitError(ValueError):
-    """A request past a limit; ``field`` is the option that crossed it."""
+    """A request past a limit; ``field`` is the option that crossed it (``"plan"`` or a
+    dotted path into the plan, ``"plan.initial_attitude.rates_deg_s"``, for the plan)."""
 
     def __init__(self, field: str, message: str, use_jobs: bool = False) -> None:
         super().__init__(message)
@@ -147,7 +165,17 @@ def prepare(plan: Plan, *, model: ModelName = "kinematic", torques: tuple[str, .
     if n_comp > limits.max_components:
         raise LimitError("plan", f"{n_comp} components are above the limit of "
                          f"{limits.max_components}")
+    steps = rate_steps(plan, t_end, orbit.rate_rad_s)
+    why = (f"the initial rate of {math.hypot(*plan.initial_attitude.rates_deg_s):.6g} deg/s "
+           f"implies about {steps} integration steps over {t_end:.6g} s "
+           f"({RATE_STEPS_PER_TURN} a turn)")
+    if steps > limits.max_rate_steps:
+        raise LimitError("plan.initial_attitude.rates_deg_s", f"{why}, above the limit of "
+                         f"{limits.max_rate_steps}; lower the rate or shorten t_end_s")
     if synchronous:
+        if steps > limits.sync_max_rate_steps:
+            raise _past_budget("plan.initial_attitude.rates_deg_s", f"{why}, past the "
+                               f"synchronous budget of {limits.sync_max_rate_steps}")
         if t_end > limits.sync_max_orbits * period:
             raise _past_budget("t_end_s", f"{t_end / period:.1f} orbits are past the synchronous "
                                f"budget of {limits.sync_max_orbits:g} orbits")

@@ -174,3 +174,12 @@ def test_simulation_carries_the_attitude_excursion_verdict(client: TestClient) -
     assert v["criterion"] == "attitude_excursion" and v["status"] == "pass"
     # a pitch libration from 20° at rest: the excursion is the 20° amplitude (energy conserved)
     assert abs(v["value"] - 20.0) < 0.05
+
+
+def test_an_absurd_initial_rate_is_a_422_at_the_field(client: TestClient) -> None:
+    doc = {**RIGID, "initial_attitude": {"rates_deg_s": [0.0, 1.0e7, 0.0]}}
+    r = client.post("/api/v1/simulate", json={"plan": doc, "options": {"model": "rigid"}})
+    assert r.status_code == 422
+    d = r.json()["detail"][0]
+    assert d["loc"] == ["body", "plan", "initial_attitude", "rates_deg_s"]
+    assert "integration steps" in d["msg"]

@@ -32,8 +32,9 @@ def _prepare(req: SimulateRequest, synchronous: bool) -> simulation.Prepared:
     except SequenceError as exc:
         raise sequence_error(exc, ("body", "plan")) from exc
     except simulation.LimitError as exc:
-        where: tuple[str | int, ...] = (("body", "plan") if exc.field == "plan"
-                                        else ("body", "options", exc.field))
+        where: tuple[str | int, ...] = (
+            ("body", *exc.field.split(".")) if exc.field.split(".")[0] == "plan"
+            else ("body", "options", exc.field))
         raise PlanError(where, exc.message, "limit_error") from exc
 
 
