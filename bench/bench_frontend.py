@@ -17,16 +17,15 @@ from __future__ import annotations
 
 import os
 import platform
-import socket
 import statistics
-import subprocess
 import sys
-import time
 from pathlib import Path
 from typing import Any
 
-import httpx
 from playwright.sync_api import sync_playwright
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+from tests.utils.server import free_port, uvicorn_server
 
 REPO = Path(__file__).resolve().parents[1]
 CHROMIUM_ARGS = ["--headless", "--no-sandbox", "--disable-gpu",
@@ -64,12 +63,6 @@ EDIT_JS = """async (v) => {
 }"""
 
 
-def free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return int(s.getsockname()[1])
-
-
 def pct(xs: list[float], q: float) -> float:
     s = sorted(xs)
     return s[min(len(s) - 1, round(q * (len(s) - 1)))]
@@ -78,37 +71,21 @@ def pct(xs: list[float], q: float) -> float:
 def main() -> None:
     if not (REPO / "frontend" / "dist" / "index.html").is_file():
         sys.exit("frontend/dist is missing: run `make frontend` first")
-    port = free_port()
     env = dict(os.environ, ORBITWRIGHT_VISER_PORT=str(free_port()))
-    proc = subprocess.Popen(
-        [sys.executable, "-m", "uvicorn", "orbitwright.api:app", "--host", "127.0.0.1",
-         "--port", str(port), "--log-level", "warning", "--no-access-log"],
-        cwd=REPO, env=env, stdout=subprocess.DEVNULL,
-    )
-    url = f"http://127.0.0.1:{port}"
-    try:
-        for _ in range(200):
-            try:
-                if httpx.get(f"{url}/api/health", timeout=1).status_code == 200:
-                    break
-            except httpx.HTTPError:
-                time.sleep(0.1)
-        with sync_playwright() as p:
-            browser = p.chromium.launch(executable_path="/usr/bin/chromium", args=CHROMIUM_ARGS)
-            page = browser.new_page(viewport={"width": 1280, "height": 800})
-            page.goto(f"{url}/?preset={PRESET}")
-            page.wait_for_function("document.body.dataset.analysisSeq !== undefined",
-                                   timeout=60_000)
-            results: list[dict[str, Any]] = []
-            for i in range(WARMUP + EDITS):
-                r = page.evaluate(EDIT_JS, 1000.0 + 0.5 * (i % 2 == 0))
-                assert r["ok"], "the verdicts were not drawn"
-                if i >= WARMUP:
-                    results.append(r)
-            browser.close()
-    finally:
-        proc.terminate()
-        proc.wait(timeout=10)
+    with uvicorn_server(env, extra_args=("--no-access-log",), quiet=True) as url, \
+            sync_playwright() as p:
+        browser = p.chromium.launch(executable_path="/usr/bin/chromium", args=CHROMIUM_ARGS)
+        page = browser.new_page(viewport={"width": 1280, "height": 800})
+        page.goto(f"{url}/?preset={PRESET}")
+        page.wait_for_function("document.body.dataset.analysisSeq !== undefined",
+                               timeout=60_000)
+        results: list[dict[str, Any]] = []
+        for i in range(WARMUP + EDITS):
+            r = page.evaluate(EDIT_JS, 1000.0 + 0.5 * (i % 2 == 0))
+            assert r["ok"], "the verdicts were not drawn"
+            if i >= WARMUP:
+                results.append(r)
+        browser.close()
     total = [r["total"] for r in results]
     request = [r["request"] for r in results if r["request"] is not None]
     page_side = [r["total"] - r["request"] for r in results if r["request"] is not None]

@@ -33,10 +33,7 @@ import multiprocessing
 import os
 import platform
 import re
-import signal
-import socket
 import statistics
-import subprocess
 import sys
 import tempfile
 import threading
@@ -54,6 +51,7 @@ import httpx
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 from bench.plans import hundred_step_plan  # noqa: E402
+from tests.utils.server import uvicorn_server  # noqa: E402
 
 CHECK = {"inertia_kg_m2": [[1.0e8, 0.0, 2.0e6], [0.0, 1.2e8, 0.0], [2.0e6, 0.0, 0.5e8]],
          "orbit": {"altitude_km": 1000.0},
@@ -257,46 +255,16 @@ def verify(url: str, t: Tally) -> list[str]:
     return lost
 
 
-def _free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return int(s.getsockname()[1])
-
-
 @contextmanager
 def server(workers: int) -> Iterator[str]:
     """uvicorn with the app on a free loopback port and a throwaway data directory."""
     with tempfile.TemporaryDirectory(prefix="orbitwright-load-") as data:
-        port = _free_port()
         env = dict(os.environ, ORBITWRIGHT_DATA_DIR=data, ORBITWRIGHT_WORKERS=str(workers),
                    ORBITWRIGHT_LOG_LEVEL="warning")
         env.pop("DATABASE_URL", None)
         env.pop("ORBITWRIGHT_TOKEN", None)
-        proc = subprocess.Popen(
-            [sys.executable, "-m", "uvicorn", "orbitwright.api:app", "--host", "127.0.0.1",
-             "--port", str(port), "--log-level", "warning"],
-            cwd=REPO, env=env, start_new_session=True,
-            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-        url = f"http://127.0.0.1:{port}"
-        try:
-            deadline = time.monotonic() + 60
-            while True:
-                try:
-                    if httpx.get(f"{url}/api/health", timeout=1).status_code == 200:
-                        break
-                except httpx.HTTPError:
-                    pass
-                if proc.poll() is not None or time.monotonic() > deadline:
-                    raise RuntimeError("the server did not start")
-                time.sleep(0.1)
+        with uvicorn_server(env, quiet=True) as url:
             yield url
-        finally:
-            os.killpg(proc.pid, signal.SIGTERM)
-            try:
-                proc.wait(timeout=30)
-            except subprocess.TimeoutExpired:
-                os.killpg(proc.pid, signal.SIGKILL)
-                proc.wait(timeout=10)
 
 
 def _role(role: str, url: str, deadline: float, opts: argparse.Namespace, k: int

@@ -18,8 +18,9 @@ from orbitwright.api import create_app
 from orbitwright.api.middleware import JsonFormatter
 from orbitwright.core.config import DEFAULT_MAX_BODY_BYTES, Settings
 
-from tests.conftest import REPO, free_port
+from tests.conftest import REPO
 from tests.utils.plans import demo
+from tests.utils.server import free_port
 
 STABILITY = {"inertia_kg_m2": [1.0e8, 1.2e8, 0.5e8], "orbit": {"altitude_km": 1000}}
 

@@ -16,7 +16,7 @@ import psycopg
 import pytest
 from orbitwright.store import PlanStore
 
-from tests.conftest import free_port
+from tests.utils.server import free_port
 
 
 def _pg_bindir() -> Path | None:

@@ -20,8 +20,9 @@ from pathlib import Path
 import httpx
 from orbitwright.store import PlanStore
 
-from tests.conftest import REPO, free_port
+from tests.conftest import REPO
 from tests.utils.plans import demo
+from tests.utils.server import free_port
 
 CYCLES = 2
 """Kills; each restart after the first runs on the database the last kill left."""
