@@ -20,8 +20,11 @@ and MuJoCo's free-joint angular velocity (local axes) is :math:`\boldsymbol\omeg
 *Bodies and joints.* Every body frame coincides with the structure frame when every joint
 coordinate is zero (the engine's reference coordinates), so a child body sits at the origin of
 its parent with no rotation. The base gets a free joint; a part gets, in order, a slide along
-its attachment axis and hinges about x, y, z through its anchor, one MuJoCo joint per *free*
-coordinate (a locked coordinate is at its setpoint, zero, and becomes no joint). MuJoCo applies
+its attachment axis and hinges about x, y, z through its anchor, one MuJoCo joint per
+coordinate of the kinematics: every free one, and every locked one that a drive moves or holds
+away from zero (*prescribed*: its acceleration is zero and the others' come from the
+partitioned equations, see :class:`MujocoKernel`); a locked coordinate at zero becomes no
+joint. MuJoCo applies
 the joints of one body in order, each axis turned by the ones before, which is the engine's
 :math:`R_J = R_x(\beta_x)R_y(\beta_y)R_z(\beta_z)` and pivot :math:`\mathbf a + s\hat{\mathbf
 u}`. Masses, CGs and inertia tensors are written into the compiled model (principal frames from
