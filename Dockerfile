@@ -23,6 +23,7 @@ RUN pip install --no-cache-dir -e backend \
     && mkdir -p /data && chown orbitwright /data
 USER orbitwright
 VOLUME ["/data"]
-# the API, and the viser 3D viewer (ORBITWRIGHT_VISER_PORT)
-EXPOSE 8000 8080
+# the API, and the viser 3D views' range (ORBITWRIGHT_VISER_PORTS ports from
+# ORBITWRIGHT_VISER_PORT on)
+EXPOSE 8000 8080-8087
 CMD ["uvicorn", "orbitwright.api:app", "--host", "0.0.0.0", "--port", "8000"]

@@ -11,7 +11,8 @@ services:
     command: ["uvicorn", "orbitwright.api:app", "--host", "0.0.0.0", "--port", "8000"]
     ports:
       - "127.0.0.1:8000:8000"  # the API
-      - "127.0.0.1:8080:8080"  # the viser 3D viewer
+      - "127.0.0.1:8080-8087:8080-8087"  # the viser 3D views: ORBITWRIGHT_VISER_PORT and
+        # the ORBITWRIGHT_VISER_PORTS - 1 ports after it, one per open view
     environment:
       ORBITWRIGHT_PRESETS_DIR: /app/shared/presets
       DATABASE_URL: postgresql://orbitwright:${POSTGRES_PASSWORD:-orbitwright}@db:5432/orbitwright
@@ -20,7 +21,8 @@ services:
       ORBITWRIGHT_WORKERS: ${ORBITWRIGHT_WORKERS:-2}
       ORBITWRIGHT_MAX_BODY_BYTES: ${ORBITWRIGHT_MAX_BODY_BYTES:-8388608}
       ORBITWRIGHT_VISER_HOST: 0.0.0.0  # inside the container; published on loopback above
-      ORBITWRIGHT_VISER_PORT: "8080"
+      ORBITWRIGHT_VISER_PORT: "8080"  # first port of the 3D views' range published above
+      ORBITWRIGHT_VISER_PORTS: "8"  # ports in that range
     depends_on:
       db:
         condition: service_healthy

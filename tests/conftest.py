@@ -10,7 +10,7 @@ import pytest
 from fastapi.testclient import TestClient
 from orbitwright.api import create_app
 
-from tests.utils.server import uvicorn_server
+from tests.utils.server import free_block, uvicorn_server
 
 REPO = Path(__file__).resolve().parents[1]
 
@@ -29,6 +29,21 @@ def data_dir(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Path]:
         os.environ["ORBITWRIGHT_DATA_DIR"] = old
 
 
+@pytest.fixture(scope="session", autouse=True)
+def viser_ports() -> Iterator[int]:
+    """The 3D views of this session's in-process app on a block of free ports of their own
+    (not 8080-8087, which `make run` or another test session may hold)."""
+    old = {k: os.environ.get(k) for k in ("ORBITWRIGHT_VISER_PORT", "ORBITWRIGHT_VISER_PORTS")}
+    first = free_block(8)
+    os.environ.update(ORBITWRIGHT_VISER_PORT=str(first), ORBITWRIGHT_VISER_PORTS="8")
+    yield first
+    for k, v in old.items():
+        if v is None:
+            os.environ.pop(k, None)
+        else:
+            os.environ[k] = v
+
+
 @pytest.fixture(scope="session")
 def client() -> Iterator[TestClient]:
     """The real application, called in-process through httpx."""
@@ -39,5 +54,6 @@ def client() -> Iterator[TestClient]:
 @pytest.fixture(scope="session")
 def live_server() -> Iterator[str]:
     """A real uvicorn server on a free loopback port; yields its base URL."""
-    with uvicorn_server() as url:
+    env = dict(os.environ, ORBITWRIGHT_VISER_PORT=str(free_block(8)))  # a block of its own
+    with uvicorn_server(env) as url:
         yield url

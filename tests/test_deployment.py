@@ -4,12 +4,14 @@ from __future__ import annotations
 
 import re
 from pathlib import Path
+from typing import Any
 
 import pytest
 import yaml
 from orbitwright.api import app
 from orbitwright.core.config import ENVIRONMENT_VARIABLES, Settings
 from orbitwright.viewer import hub as viewer_hub
+from pydantic import ValidationError
 from sqlalchemy import make_url
 
 REPO = Path(__file__).resolve().parents[1]
@@ -99,13 +101,39 @@ def test_every_service_has_a_health_check_and_the_app_checks_its_health_route() 
     assert "/api/health" in app.openapi()["paths"]
 
 
-def test_the_viewer_port_is_published_exposed_and_the_settings_default() -> None:
+def _ports(spec: str) -> range:
+    """The ports ``8080`` or ``8080-8087`` name."""
+    first, _, last = spec.partition("-")
+    return range(int(first), int(last or first) + 1)
+
+
+def _published(svc: dict[str, Any]) -> list[tuple[str, range, range]]:
+    """A service's ``ports`` as (host address, host ports, container ports)."""
+    out = []
+    for p in svc["ports"]:
+        *address, host, container = str(p).split("/")[0].split(":")
+        out.append((":".join(address), _ports(host), _ports(container)))
+    return out
+
+
+def test_the_viewer_port_range_is_published_exposed_and_the_settings_default() -> None:
     svc = _compose()["services"]["app"]  # type: ignore[index]
-    port = str(svc["environment"]["ORBITWRIGHT_VISER_PORT"])
-    assert port == str(Settings().viser_port) == str(viewer_hub.DEFAULT_PORT)
-    assert port in [p.split(":")[-1] for p in svc["ports"]]
-    expose = re.findall(r"^EXPOSE\s+(.+)$", (REPO / "Dockerfile").read_text(), flags=re.M)
-    assert port in " ".join(expose).split()
+    env = svc["environment"]
+    first, count = int(env["ORBITWRIGHT_VISER_PORT"]), int(env["ORBITWRIGHT_VISER_PORTS"])
+    fields = Settings.model_fields  # the defaults (the test session sets its own range)
+    assert (first, count) == (fields["viser_port"].default, fields["viser_ports"].default) == (
+        viewer_hub.DEFAULT_PORT, viewer_hub.DEFAULT_PORTS)
+    configured = range(first, first + count)
+    viewer = [(a, h, c) for a, h, c in _published(svc) if first in c]
+    assert len(viewer) == 1, "one entry of ports publishes the 3D views' range"
+    address, host, container = viewer[0]
+    assert address == "127.0.0.1", "published on loopback only"
+    assert container == configured and host == configured
+    others = [c for _, _, c in _published(svc) if first not in c]
+    assert not any(set(c) & set(configured) for c in others)
+    expose = " ".join(re.findall(r"^EXPOSE\s+(.+)$", (REPO / "Dockerfile").read_text(),
+                                 flags=re.M)).split()
+    assert f"{configured[0]}-{configured[-1]}" in expose
 
 
 def test_every_setting_is_read_from_its_variable_and_documented_with_its_default(
@@ -124,6 +152,10 @@ def test_every_setting_is_read_from_its_variable_and_documented_with_its_default
             assert shown == str(default), (var, shown, default)
     monkeypatch.setenv("ORBITWRIGHT_VIEW_IDLE_S", "12.5")
     monkeypatch.setenv("ORBITWRIGHT_MAX_QUEUED_JOBS", "3")
+    monkeypatch.setenv("ORBITWRIGHT_VISER_PORTS", "3")
     s = Settings()
-    assert (s.view_idle_s, s.max_queued_jobs) == (12.5, 3)
+    assert (s.view_idle_s, s.max_queued_jobs, s.viser_ports) == (12.5, 3, 3)
+    monkeypatch.setenv("ORBITWRIGHT_VISER_PORT", "65534")
+    with pytest.raises(ValidationError, match="65534-65536"):
+        Settings()  # the range would end past the last port
     assert Settings.model_fields["view_idle_s"].default == viewer_hub.DEFAULT_IDLE_S

@@ -5,6 +5,7 @@ bench/bench_frontend.py) start."""
 from __future__ import annotations
 
 import os
+import random
 import signal
 import socket
 import subprocess
@@ -15,6 +16,7 @@ from contextlib import contextmanager
 from pathlib import Path
 
 import httpx
+from orbitwright.viewer.hub import bindable
 
 REPO = Path(__file__).resolve().parents[2]
 
@@ -24,6 +26,23 @@ def free_port() -> int:
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
         return int(s.getsockname()[1])
+
+
+def free_block(n: int) -> int:
+    """The first of ``n`` consecutive loopback ports nobody listens on, chosen at random below
+    the ephemeral range (where the OS picks the ``port=0`` ports of other tests), so that
+    none is likely to be taken while a test runs."""
+    low, high = 32_768, 60_999
+    ephemeral = Path("/proc/sys/net/ipv4/ip_local_port_range")
+    if ephemeral.exists():
+        low, high = (int(x) for x in ephemeral.read_text().split())
+    start, stop = (20_000, low) if low >= 20_000 + 1000 else (high + 1, 65_536)
+    rng = random.Random()
+    for _ in range(200):
+        first = rng.randrange(start, stop - n)
+        if all(bindable("127.0.0.1", p) for p in range(first, first + n)):
+            return first
+    raise RuntimeError(f"no {n} consecutive free ports in {start}-{stop - 1}")
 
 
 @contextmanager

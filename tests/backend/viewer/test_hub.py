@@ -1,4 +1,5 @@
-"""One viser server per view: two planners never share a scene; idle views are closed.
+"""One viser server per view, each on a port of the configured range: two planners never
+share a scene; idle views are closed and their ports used again.
 
 (That a view with a browser connected stays open is checked end to end, in
 tests/e2e/test_view3d.py: viser counts a client once its browser has sent its camera.)
@@ -6,23 +7,18 @@ tests/e2e/test_view3d.py: viser counts a client once its browser has sent its ca
 
 from __future__ import annotations
 
-import socket
 import time
 from collections.abc import Iterator
 
 import httpx
 import pytest
 from orbitwright.plan.schema import Plan
+from orbitwright.viewer import hub as viewer_hub
 from orbitwright.viewer.geometry import Instant
-from orbitwright.viewer.hub import ViewerHub
+from orbitwright.viewer.hub import TooManyViews, View, ViewerHub, bindable
 
+from tests.backend.viewer.ports import free_block, held
 from tests.utils.plans import demo
-
-
-def _free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return int(s.getsockname()[1])
 
 
 def _plan(extra_step: bool = False) -> Plan:
@@ -35,8 +31,14 @@ def _plan(extra_step: bool = False) -> Plan:
 
 
 @pytest.fixture()
-def hub() -> Iterator[ViewerHub]:
-    h = ViewerHub(host="127.0.0.1", port=_free_port(), idle_s=3600.0, reap_every_s=3600.0)
+def first() -> int:
+    """The first port of the hub's range (4 ports)."""
+    return free_block(4)
+
+
+@pytest.fixture()
+def hub(first: int) -> Iterator[ViewerHub]:
+    h = ViewerHub(host="127.0.0.1", port=first, ports=4, idle_s=3600.0, reap_every_s=3600.0)
     yield h
     h.close()
 
@@ -48,24 +50,23 @@ def _serves(port: int) -> bool:
         return False
 
 
-def test_the_home_server_reports_the_port_it_really_took() -> None:
-    with socket.socket() as taken:
-        taken.bind(("127.0.0.1", 0))
-        taken.listen()
-        busy = int(taken.getsockname()[1])
-        h = ViewerHub(host="127.0.0.1", port=busy, reap_every_s=3600.0)
+def test_the_home_server_takes_the_first_port_of_the_range_that_is_free(first: int) -> None:
+    with held(first):  # another program has the configured port: the next one of the range
+        h = ViewerHub(host="127.0.0.1", port=first, ports=4, reap_every_s=3600.0)
         try:
-            assert h.requested_port == busy
-            assert h.home_port != busy  # viser moved on to a free port
-            assert _serves(h.home_port)
+            assert h.requested_port == first and h.ports == range(first, first + 4)
+            assert h.home_port == first + 1
+            assert _serves(first + 1)
         finally:
             h.close()
+    assert bindable("127.0.0.1", first + 1)  # closing the hub gave the port back
 
 
-def test_two_views_have_their_own_server_and_scene(hub: ViewerHub) -> None:
+def test_two_views_have_their_own_server_and_scene_on_two_ports_of_the_range(
+        hub: ViewerHub, first: int) -> None:
     a = hub.create(_plan(), 11, Instant(1, 0.0))
     b = hub.create(_plan(extra_step=True), 11, Instant(2, 0.0))
-    assert a.port == hub.home_port and b.port != a.port
+    assert a.port == hub.home_port == first and b.port == first + 1
     assert _serves(a.port) and _serves(b.port)
     assert "/structure/parts/antenna" in b.scene.nodes()
     assert "/structure/parts/antenna" not in a.scene.nodes()
@@ -75,18 +76,89 @@ def test_two_views_have_their_own_server_and_scene(hub: ViewerHub) -> None:
     assert a.scene.nodes()["/structure/parts/tip"].position_m == (0.0, 0.0, 10.0)
 
 
-def test_an_idle_view_is_closed_and_its_server_stopped(hub: ViewerHub) -> None:
+def test_an_idle_view_is_closed_its_server_stopped_and_its_port_used_again(
+        hub: ViewerHub, first: int) -> None:
     a = hub.create(_plan(), 11, Instant(-1, 0.0))
     b = hub.create(_plan(), 11, Instant(-1, 0.0))
+    assert b.port == first + 1 and _serves(b.port)
     hub.idle_s = 0.0
     time.sleep(0.01)
     assert set(hub.reap()) == {a.id, b.id}
     assert not _serves(b.port)  # its own server is gone
-    assert _serves(hub.home_port)  # the home server stays for the next view
+    assert _serves(hub.home_port or 0)  # the home server stays for the next view
     with pytest.raises(KeyError):
         hub.get(a.id)
+    hub.idle_s = 3600.0
     c = hub.create(_plan(), 11, Instant(-1, 0.0))
-    assert c.port == hub.home_port
+    d = hub.create(_plan(), 11, Instant(-1, 0.0))
+    assert c.port == hub.home_port == first
+    assert d.port == first + 1 and _serves(d.port)  # the reaped view's port, not the next
+
+
+def test_a_port_another_program_holds_is_skipped(hub: ViewerHub, first: int) -> None:
+    with held(first + 1, first + 2):
+        a = hub.create(_plan(), 11, Instant(-1, 0.0))
+        b = hub.create(_plan(), 11, Instant(-1, 0.0))
+    assert (a.port, b.port) == (first, first + 3)
+    assert _serves(b.port)
+    c = hub.create(_plan(), 11, Instant(-1, 0.0))  # the other program is gone: first free
+    assert c.port == first + 1
+
+
+def test_a_port_another_program_takes_between_the_probe_and_the_bind_is_skipped(
+        hub: ViewerHub, first: int, monkeypatch: pytest.MonkeyPatch) -> None:
+    hub.create(_plan(), 11, Instant(-1, 0.0))
+    monkeypatch.setattr(viewer_hub, "bindable", lambda host, port: True)  # the probe misses it
+    with held(first + 1):
+        b = hub.create(_plan(), 11, Instant(-1, 0.0))  # viser moved on to first + 2 itself
+    assert b.port == first + 2 and _serves(b.port)
+    assert len({v.port for v in hub.views()}) == 2
+
+
+def test_with_every_port_in_use_a_new_view_is_refused_naming_the_range(
+        hub: ViewerHub, first: int, monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setattr(View, "clients", property(lambda self: 1))  # a browser on each view
+    with held(first + 3):
+        views = [hub.create(_plan(), 11, Instant(-1, 0.0)) for _ in range(3)]
+        assert [v.port for v in views] == [first, first + 1, first + 2]
+        with pytest.raises(TooManyViews, match=rf"range {first}-{first + 3} is taken "
+                           rf"\(ORBITWRIGHT_VISER_PORT={first}, ORBITWRIGHT_VISER_PORTS=4\)"):
+            hub.create(_plan(), 11, Instant(-1, 0.0))
+    assert len(hub.views()) == 3  # no view was closed for it
+    hub.close_view(views[1].id)
+    assert hub.create(_plan(), 11, Instant(-1, 0.0)).port == first + 1
+
+
+def test_with_every_port_taken_at_start_up_the_first_free_one_starts_the_home_server(
+        first: int) -> None:
+    h = None
+    try:
+        with held(first, first + 1):
+            h = ViewerHub(host="127.0.0.1", port=first, ports=2, reap_every_s=3600.0)
+            assert h.home_port is None  # the backend starts all the same
+            with pytest.raises(TooManyViews, match="ORBITWRIGHT_VISER_PORTS=2"):
+                h.create(_plan(), 11, Instant(-1, 0.0))
+        v = h.create(_plan(), 11, Instant(-1, 0.0))
+        assert v.home and v.port == h.home_port == first
+    finally:
+        if h is not None:
+            h.close()
+
+
+def test_when_every_port_is_taken_the_oldest_unwatched_view_makes_room(
+        hub: ViewerHub, first: int) -> None:
+    with held(first + 2, first + 3):
+        a = hub.create(_plan(), 11, Instant(-1, 0.0))
+        b = hub.create(_plan(), 11, Instant(-1, 0.0))
+        a.touch()
+        c = hub.create(_plan(), 11, Instant(-1, 0.0))
+    assert {v.id for v in hub.views()} == {a.id, c.id}
+    assert c.port == b.port == first + 1
+
+
+def test_a_range_past_the_last_port_is_refused() -> None:
+    with pytest.raises(ValueError, match="1-65535"):
+        ViewerHub(port=65_530, ports=7)
 
 
 def test_a_plan_that_cannot_be_drawn_takes_no_server(hub: ViewerHub) -> None:

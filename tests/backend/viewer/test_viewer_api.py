@@ -5,8 +5,13 @@ from __future__ import annotations
 from typing import Any
 
 import httpx
+import pytest
+from fastapi import FastAPI
 from fastapi.testclient import TestClient
+from orbitwright.api.routes import viewer
+from orbitwright.viewer.hub import View
 
+from tests.backend.viewer.ports import free_block, held
 from tests.utils.plans import demo
 
 
@@ -84,3 +89,23 @@ def test_a_closed_view_is_gone(client: TestClient) -> None:
     assert client.delete(f"/api/v1/viewer/views/{v['id']}").status_code == 204
     r = client.get(f"/api/v1/viewer/views/{v['id']}")
     assert r.status_code == 404 and "POST /api/v1/viewer/views" in r.json()["detail"]
+
+
+def test_with_every_port_of_the_range_in_use_a_new_view_is_a_429_naming_the_range(
+        monkeypatch: pytest.MonkeyPatch) -> None:
+    first = free_block(2)
+    monkeypatch.setenv("ORBITWRIGHT_VISER_PORT", str(first))
+    monkeypatch.setenv("ORBITWRIGHT_VISER_PORTS", "2")
+    app = FastAPI()  # the viewer's routes alone, with a hub of their own on that range
+    app.include_router(viewer.router)
+    with held(first), TestClient(app) as c:  # another program has the first port
+        info = c.get("/api/v1/viewer").json()
+        assert (info["requested_port"], info["port"]) == (first, first + 1)
+        v = _open(c)
+        assert v["port"] == first + 1
+        monkeypatch.setattr(View, "clients", property(lambda self: 1))  # a browser on it
+        r = c.post("/api/v1/viewer/views", json={"plan": demo(), "samples_per_step": 11})
+        assert r.status_code == 429 and r.headers["retry-after"] == "30"
+        detail = r.json()["detail"]
+        assert f"range {first}-{first + 1} is taken" in detail
+        assert "ORBITWRIGHT_VISER_PORTS=2" in detail and "close a tab" in detail

@@ -10,7 +10,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Annotated, Literal
 
-from pydantic import Field, SecretStr, field_validator
+from pydantic import Field, SecretStr, field_validator, model_validator
 from pydantic_settings import BaseSettings, NoDecode, SettingsConfigDict
 
 DEFAULT_MAX_BODY_BYTES = 8 * 1024 * 1024
@@ -31,7 +31,10 @@ class Settings(BaseSettings):
                                  "ones; past that a submission gets a 429.")
     viser_host: str = Field("127.0.0.1", description="Address the viser 3D viewer binds to.")
     viser_port: int = Field(8080, ge=1, le=65535,
-                            description="Port of the viser 3D viewer (or the next free one).")
+                            description="First port of the viser 3D views' range.")
+    viser_ports: int = Field(8, ge=1, le=1000,
+                             description="Ports in the 3D views' range, from viser_port on, "
+                             "one per open view; with none free a new view gets a 429.")
     view_idle_s: float = Field(300.0, gt=0, description="A 3D view with no client and no "
                                "request for this long is closed, s.")
     data_dir: Path = Field(Path("data"), description="Directory of the embedded SQLite store.")
@@ -66,6 +69,14 @@ class Settings(BaseSettings):
     def _blank_is_unset(cls, v: object) -> object:
         return None if isinstance(v, str) and not v.strip() else v
 
+    @model_validator(mode="after")
+    def _viser_range(self) -> Settings:
+        last = self.viser_port + self.viser_ports - 1
+        if last > 65535:
+            raise ValueError(f"the 3D views' port range {self.viser_port}-{last} "
+                             "(ORBITWRIGHT_VISER_PORT, ORBITWRIGHT_VISER_PORTS) ends past 65535")
+        return self
+
     def store_url(self) -> str:
         """The SQLAlchemy URL of the plan store (SQLite in ``data_dir`` by default)."""
         if self.database_url is None:
@@ -84,6 +95,7 @@ ENVIRONMENT_VARIABLES: dict[str, str] = {
     "ORBITWRIGHT_MAX_QUEUED_JOBS": "max_queued_jobs",
     "ORBITWRIGHT_VISER_HOST": "viser_host",
     "ORBITWRIGHT_VISER_PORT": "viser_port",
+    "ORBITWRIGHT_VISER_PORTS": "viser_ports",
     "ORBITWRIGHT_VIEW_IDLE_S": "view_idle_s",
     "ORBITWRIGHT_DATA_DIR": "data_dir",
     "DATABASE_URL": "database_url",

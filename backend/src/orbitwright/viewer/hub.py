@@ -2,11 +2,29 @@
 
 viser serves its page and websocket on a port of its own (it cannot share the API's), and a
 client connected to a server sees that server's scene. A *view* is one browser tab's 3D view:
-its own :class:`viser.ViserServer`, its own plan and instant. The hub starts one server with
-the backend on the configured port (viser moves to the next free port when that one is taken;
-the real port is read back with :meth:`viser.ViserServer.get_port`); the first view uses it,
-further views get a server on a free port, and a view that has had no client and no request
-for ``idle_s`` is closed (its server stopped, or the home server freed for the next view).
+its own :class:`viser.ViserServer`, its own plan and instant.
+
+Every server listens on a port of one bounded range, ``ports`` ports from ``port`` on
+(``ORBITWRIGHT_VISER_PORT`` and ``ORBITWRIGHT_VISER_PORTS``; docker-compose.yml publishes
+exactly that range), so that a firewall or a container can let every view through. A server is
+started on the *first free* port of the range: one that none of our servers holds and that can
+be bound now (probed as viser binds, with ``SO_REUSEADDR``, so a port a stopped view left in
+``TIME_WAIT`` is free again). A port another program holds is skipped; viser is never left to
+move past the range on its own (a server that did, in a race with another program, is stopped
+and the next port tried).
+
+The hub starts one server with the backend, the *home* server, on the first free port of the
+range — the configured port unless another program has it, then the next free one of the range.
+The first view uses it; further views get a server on the first free port of the range; a view
+that has had no client and no request for ``idle_s`` is closed (its server stopped and its port
+free again, or the home server freed for the next view). When every port of the range is taken
+at start-up the backend still starts, without a home server; the first view that finds a free
+port starts it.
+
+A new view that finds no slot (``max_views``) or no free port first makes room — the idle
+views, else the least recently used view that no browser has open, are closed — and when none
+can be closed it is refused with :class:`TooManyViews` (the API answers 429, naming the
+range).
 
 Only viser's public API is used (``ViserServer``, ``get_port``, ``get_clients``, ``stop``,
 ``scene`` and ``gui``).
@@ -14,7 +32,11 @@ Only viser's public API is used (``ViserServer``, ``get_port``, ``get_clients``,
 
 from __future__ import annotations
 
+import logging
+import os
 import secrets
+import socket
+import sys
 import threading
 import time
 from dataclasses import dataclass, field
@@ -26,12 +48,44 @@ from orbitwright.viewer.geometry import AttitudeHistory, Instant, PlanGeometry, 
 from orbitwright.viewer.scene import PlanScene
 
 DEFAULT_PORT = 8080
+DEFAULT_PORTS = 8
+"""Ports in the range: as many 3D views as may be open at once with a browser on each (an
+unwatched view makes room for a new one), and each a port published on the host by Docker."""
 DEFAULT_IDLE_S = 300.0
 MAX_VIEWS = 16
 
+log = logging.getLogger("orbitwright.viewer")
+
 
 class TooManyViews(RuntimeError):
-    """Every view slot is taken by a view in use."""
+    """No view can be opened: every slot or every port of the range is taken by a view in use
+    (or the port by another program)."""
+
+
+def bindable(host: str, port: int) -> bool:
+    """Whether a server could listen on ``host:port`` now, bound as asyncio (and so viser)
+    binds: every address ``host`` resolves to, ``SO_REUSEADDR`` on POSIX, IPv6 sockets v6-only,
+    an address family the system cannot open skipped."""
+    try:
+        addresses = set(socket.getaddrinfo(host or None, port, type=socket.SOCK_STREAM,
+                                           flags=socket.AI_PASSIVE))
+    except (OSError, UnicodeError):
+        return False
+    for family, kind, proto, _, address in addresses:
+        try:
+            s = socket.socket(family, kind, proto)
+        except OSError:
+            continue
+        with s:
+            if os.name == "posix" and sys.platform != "cygwin":
+                s.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+            if family == socket.AF_INET6 and hasattr(socket, "IPPROTO_IPV6"):
+                s.setsockopt(socket.IPPROTO_IPV6, socket.IPV6_V6ONLY, 1)
+            try:
+                s.bind(address)
+            except OSError:
+                return False
+    return True
 
 
 @dataclass
@@ -83,56 +137,111 @@ class ViewerHub:
     """The viser servers of the backend and the views on them."""
 
     def __init__(self, host: str = "127.0.0.1", port: int = DEFAULT_PORT,
-                 idle_s: float = DEFAULT_IDLE_S, reap_every_s: float = 5.0,
-                 max_views: int = MAX_VIEWS) -> None:
+                 ports: int = DEFAULT_PORTS, idle_s: float = DEFAULT_IDLE_S,
+                 reap_every_s: float = 5.0, max_views: int = MAX_VIEWS) -> None:
+        if ports < 1 or port < 1 or port + ports - 1 > 65535:
+            raise ValueError(f"the 3D viewer's port range ({ports} ports from {port} on) is "
+                             "not within 1-65535")
         self.host = host
         self.max_views = max_views
         self.requested_port = port
+        self.ports = range(port, port + ports)
+        """The ports the servers may listen on."""
         self.idle_s = idle_s
         self._lock = threading.Lock()
         self._views: dict[str, View] = {}
-        self.home = viser.ViserServer(host=host, port=port, label="Orbitwright",
-                                      verbose=False)
         self._home_view: str | None = None
+        self.home: viser.ViserServer | None = None
+        with self._lock:
+            self.home = self._start_server_locked()
+        if self.home is None:
+            log.warning("%s; the 3D view starts with the first view that finds a free one",
+                        self._range_taken())
         self._stop = threading.Event()
         self._reaper = threading.Thread(target=self._reap_loop, args=(reap_every_s,),
                                         daemon=True, name="orbitwright-viewer-reaper")
         self._reaper.start()
 
     @property
-    def home_port(self) -> int:
-        """The port the home server really listens on (viser may have moved it)."""
-        return self.home.get_port()
+    def home_port(self) -> int | None:
+        """The port the home server listens on (None while no port of the range was free)."""
+        return None if self.home is None else self.home.get_port()
+
+    # -- ports ------------------------------------------------------------------------------
+
+    def _held_locked(self) -> set[int]:
+        """The ports our servers listen on."""
+        held = {v.port for v in self._views.values() if not v.home}
+        if self.home is not None:
+            held.add(self.home.get_port())
+        return held
+
+    def _start_server_locked(self) -> viser.ViserServer | None:
+        """A viser server on the first free port of the range; None when every one is taken."""
+        held = self._held_locked()
+        for p in self.ports:
+            if p in held or not bindable(self.host, p):
+                continue
+            server = viser.ViserServer(host=self.host, port=p, label="Orbitwright",
+                                       verbose=False)
+            if server.get_port() == p:
+                return server
+            # another program took p between the probe and viser's bind, and viser moved on
+            # by itself (perhaps past the range): not ours to keep
+            server.stop()
+        return None
+
+    def _range_taken(self) -> str:
+        first, last = self.ports[0], self.ports[-1]
+        return (f"every port of the 3D viewer's range {first}-{last} is taken "
+                f"(ORBITWRIGHT_VISER_PORT={first}, ORBITWRIGHT_VISER_PORTS={len(self.ports)})")
 
     # -- views ------------------------------------------------------------------------------
 
     def create(self, plan: Plan, samples_per_step: int, instant: Instant) -> View:
-        """A new view of ``plan``, on the home server if it is free, else on a new server."""
+        """A new view of ``plan``: on the home server if it is free, else on a new server on
+        the first free port of the range. With no slot or no free port, the idle or least
+        recently used unwatched view is closed to make room; :class:`TooManyViews` when none
+        can be."""
         geometry = PlanGeometry(plan, samples_per_step)
         geometry.snapshot(geometry.clamp(instant))  # a plan that cannot be drawn fails here,
         # before any server is taken
-        with self._lock:
-            gone = self._make_room_locked() if len(self._views) >= self.max_views else []
-        for v in gone:
-            self._release(v)
-        with self._lock:
-            if len(self._views) >= self.max_views:
-                raise TooManyViews(f"all {self.max_views} 3D views have a browser connected; "
-                                   "close a tab")
-            home = self._home_view is None
-            server = self.home if home else viser.ViserServer(
-                host=self.host, port=0, label="Orbitwright", verbose=False)
-            view_id = secrets.token_urlsafe(9)
-            view = View(view_id, server, PlanScene(server), home, samples_per_step)
-            view.scene.on_instant = lambda _: view.touch()
-            self._views[view_id] = view
-            if home:
-                self._home_view = view_id
+        made_room = False
+        while True:
+            with self._lock:
+                if len(self._views) >= self.max_views:
+                    refusal = (f"all {self.max_views} 3D views have a browser connected; "
+                               "close a tab")
+                else:
+                    home = self._home_view is None
+                    if home and self.home is None:
+                        self.home = self._start_server_locked()
+                    server = self.home if home else self._start_server_locked()
+                    if server is not None:
+                        view = self._add_locked(server, home, samples_per_step)
+                        break
+                    refusal = (f"{self._range_taken()}, by 3D views with a browser connected "
+                               "or by other programs; close a tab")
+                gone = [] if made_room else self._make_room_locked()
+            for v in gone:
+                self._release(v)
+            if not gone:
+                raise TooManyViews(refusal)
+            made_room = True
         try:
             view.scene.set_plan(geometry, instant)
         except Exception:
-            self.close_view(view_id)
+            self.close_view(view.id)
             raise
+        return view
+
+    def _add_locked(self, server: viser.ViserServer, home: bool, samples_per_step: int) -> View:
+        view_id = secrets.token_urlsafe(9)
+        view = View(view_id, server, PlanScene(server), home, samples_per_step)
+        view.scene.on_instant = lambda _: view.touch()
+        self._views[view_id] = view
+        if home:
+            self._home_view = view_id
         return view
 
     def get(self, view_id: str) -> View:
@@ -143,7 +252,7 @@ class ViewerHub:
         return view
 
     def close_view(self, view_id: str) -> None:
-        """Close a view: stop its server, or free the home server."""
+        """Close a view: stop its server (its port is free again), or free the home server."""
         with self._lock:
             view = self._views.pop(view_id)
             if view.home:
@@ -182,8 +291,8 @@ class ViewerHub:
         return gone
 
     def _make_room_locked(self) -> list[View]:
-        """Free a slot: the idle views, else the least recently used view that no browser
-        has open."""
+        """Free a slot and a port: the idle views, else the least recently used view that no
+        browser has open."""
         gone = self._reap_locked()
         if gone:
             return gone
@@ -207,6 +316,8 @@ class ViewerHub:
             views = list(self._views.values())
             self._views.clear()
             self._home_view = None
+            home, self.home = self.home, None
         for v in views:
             self._release(v)
-        self.home.stop()
+        if home is not None:
+            home.stop()

@@ -1,10 +1,12 @@
-"""The viser 3D view: where its server listens, and one view per browser tab.
+"""The viser 3D view: where its servers listen, and one view per browser tab.
 
 The hub (:class:`orbitwright.viewer.hub.ViewerHub`) is a lifespan dependency: it starts with
-the application (its viser server on ``ORBITWRIGHT_VISER_PORT``, default 8080, or the next free
-port) and stops with it. Settings: ``ORBITWRIGHT_VISER_HOST`` (default 127.0.0.1: the address
-viser binds, reachable by the browser), ``ORBITWRIGHT_VISER_PORT``,
-``ORBITWRIGHT_VIEW_IDLE_S`` (a view with no client and no request for that long is closed).
+the application and stops with it. Every view's viser server listens on a port of one range,
+``ORBITWRIGHT_VISER_PORTS`` ports (default 8) from ``ORBITWRIGHT_VISER_PORT`` (default 8080)
+on; the home server, started with the hub, takes the first free one. Settings:
+``ORBITWRIGHT_VISER_HOST`` (default 127.0.0.1: the address viser binds, reachable by the
+browser), ``ORBITWRIGHT_VISER_PORT``, ``ORBITWRIGHT_VISER_PORTS``, ``ORBITWRIGHT_VIEW_IDLE_S``
+(a view with no client and no request for that long is closed).
 """
 
 from __future__ import annotations
@@ -21,7 +23,14 @@ from orbitwright.api.errors import PlanError, sequence_error
 from orbitwright.physics.construction import SequenceError
 from orbitwright.plan.schema import Finite, Plan
 from orbitwright.viewer.geometry import AttitudeHistory, Instant
-from orbitwright.viewer.hub import DEFAULT_IDLE_S, DEFAULT_PORT, TooManyViews, View, ViewerHub
+from orbitwright.viewer.hub import (
+    DEFAULT_IDLE_S,
+    DEFAULT_PORT,
+    DEFAULT_PORTS,
+    TooManyViews,
+    View,
+    ViewerHub,
+)
 
 router = APIRouter(prefix="/api/v1/viewer", tags=["3D view"])
 
@@ -31,6 +40,7 @@ def viewer_hub() -> Iterator[ViewerHub]:
     hub = ViewerHub(
         host=os.environ.get("ORBITWRIGHT_VISER_HOST", "127.0.0.1"),
         port=int(os.environ.get("ORBITWRIGHT_VISER_PORT", str(DEFAULT_PORT))),
+        ports=int(os.environ.get("ORBITWRIGHT_VISER_PORTS", str(DEFAULT_PORTS))),
         idle_s=float(os.environ.get("ORBITWRIGHT_VIEW_IDLE_S", str(DEFAULT_IDLE_S))),
     )
     try:
@@ -52,8 +62,9 @@ class _In(BaseModel):
 class ViewerInfo(BaseModel):
     host: str = Field(description="Address the viser servers bind.")
     requested_port: int
-    port: int = Field(description="Port the home viser server really listens on (viser moves "
-                      "to the next free port when the requested one is taken).")
+    port: int | None = Field(description="Port the home viser server listens on: the first "
+                             "free port of the range from requested_port on (null while none "
+                             "was free).")
     views: int
     idle_timeout_s: float
 
@@ -167,7 +178,7 @@ def _attitude(a: AttitudeIn) -> AttitudeHistory:
 
 @router.get("", response_model=ViewerInfo)
 def viewer_info(hub: HubDep) -> ViewerInfo:
-    """Where the viser server started with the backend really listens."""
+    """Where the viser server started with the backend listens."""
     return ViewerInfo(host=hub.host, requested_port=hub.requested_port, port=hub.home_port,
                       views=len(hub.views()), idle_timeout_s=hub.idle_s)
 
