@@ -2,7 +2,9 @@
 // stability map and verdicts, the 3D view and the simulation on the right. Everything shown
 // comes from the REST API on this page's origin.
 import "./style.css";
-import { ApiError, api, conflictVersion, storedPlanList } from "./api";
+import {
+  ApiError, api, conflictVersion, setTokenPrompt, signIn, storedPlanList, tokenDeclined, type TokenPrompt,
+} from "./api";
 import { App } from "./app";
 import { clear, h } from "./dom";
 import { emptyPlan } from "./planops";
@@ -36,8 +38,77 @@ function layout(): Record<string, HTMLElement> {
   return el;
 }
 
+/** The dialog that asks for the server's token (ORBITWRIGHT_TOKEN) when a call answers 401. It
+ * stays open, with the reason, until the token is accepted or the user cancels (then
+ * `onCancel`: the page offers to ask again). */
+function tokenDialog(onCancel: () => void): TokenPrompt {
+  const input = h("input", {
+    id: "token-input", name: "token", type: "password", required: true, autocomplete: "current-password",
+    spellcheck: "false", autocapitalize: "off", "aria-describedby": "token-help token-error",
+  });
+  const error = h("p", { id: "token-error", class: "field-error", role: "alert" });
+  const submit = h("button", { type: "submit", id: "token-submit" }, "Continue");
+  const cancel = h("button", { type: "button", id: "token-cancel" }, "Cancel");
+  const form = h("form", { id: "token-form", novalidate: true },
+    h("h2", { id: "token-title" }, "Access token required"),
+    h("p", { id: "token-help" }, "This server asks for an access token (ORBITWRIGHT_TOKEN). It is kept in this browser tab only and forgotten when the tab closes."),
+    h("div", { class: "field" }, h("label", { for: "token-input" }, "Access token"), input),
+    error,
+    h("div", { class: "row" }, submit, cancel));
+  const d = h("dialog", { id: "token-dialog", "aria-labelledby": "token-title", "aria-describedby": "token-help" }, form);
+  document.body.append(d);
+  let answer: ((token: string | null) => void) | null = null;
+  const reply = (token: string | null) => {
+    const r = answer;
+    answer = null;
+    r?.(token);
+  };
+  form.addEventListener("submit", (e) => {
+    e.preventDefault();
+    if (!answer) return;
+    submit.disabled = true;
+    error.textContent = "";
+    input.removeAttribute("aria-invalid");
+    reply(input.value);
+  });
+  const cancelled = () => {
+    if (!answer) return;
+    reply(null);
+    onCancel();
+  };
+  cancel.addEventListener("click", cancelled);
+  d.addEventListener("cancel", (e) => { e.preventDefault(); cancelled(); }); // Escape
+  return {
+    ask(why) {
+      error.textContent = why ?? "";
+      if (why) input.setAttribute("aria-invalid", "true"); else input.removeAttribute("aria-invalid");
+      submit.disabled = false;
+      if (!d.open) d.showModal();
+      input.focus();
+      input.select();
+      return new Promise((resolve) => { answer = resolve; });
+    },
+    close() {
+      reply(null);
+      input.value = "";
+      if (d.open) d.close();
+    },
+  };
+}
+
 async function main(): Promise<void> {
   const el = layout();
+  // with a token on the server: asked for on the first 401; after a cancel, this button asks
+  // again, and the page reloads with it (its state is in the URL, the token in the tab)
+  const tokenButton = h("button", { type: "button", id: "token-open", hidden: true, onclick: () => {
+    signIn().then((ok) => { if (ok) window.location.reload(); }, () => undefined);
+  } }, "Enter access token");
+  setTokenPrompt(tokenDialog(() => { tokenButton.hidden = false; }));
+  // after a cancel, every call meets its 401: expected, not an error of the page (some views
+  // start a call without a catch)
+  window.addEventListener("unhandledrejection", (e) => {
+    if (e.reason instanceof ApiError && e.reason.status === 401 && tokenDeclined()) e.preventDefault();
+  });
   const url = parseUrl(window.location.search);
   const app = new App(emptyPlan());
   app.tab = url.tab;
@@ -57,7 +128,7 @@ async function main(): Promise<void> {
   const storeNote = h("span", { class: "note", id: "store-note" });
   el.header.append(
     h("h1", {}, "Orbitwright"), title, busy,
-    h("span", { class: "row toolbar" }, presetSel, undo, redo, open, save, importBtn, exportBtn, fileInput, storeNote),
+    h("span", { class: "row toolbar" }, tokenButton, presetSel, undo, redo, open, save, importBtn, exportBtn, fileInput, storeNote),
   );
 
   const refreshHeader = () => {

@@ -4,7 +4,7 @@
 // result has joint columns — the joints' deflections against time in orbits; export CSV (the
 // API's) and PNG (each plot).
 import Plotly from "plotly.js-dist-min";
-import { ApiError, api } from "../api";
+import { ApiError, api, saveBlob } from "../api";
 import type { App } from "../app";
 import { clear, h } from "../dom";
 import { describeErrors } from "../errors";
@@ -193,7 +193,14 @@ export class SimulationView {
       }
     }
     this.exports.append(
-      h("a", { class: "button", href: api.simulationCsvUrl(jobId), download: "simulation.csv", id: "sim-csv" }, "Export CSV"),
+      // fetched with the token and saved as a Blob (a plain link cannot send the header); the
+      // href stays for what a link is (copy, open in a tab) on a server without a token
+      h("a", { class: "button", href: api.simulationCsvUrl(jobId), download: "simulation.csv", id: "sim-csv", onclick: (e: Event) => {
+        e.preventDefault();
+        api.simulationCsv(jobId).then((blob) => saveBlob(blob, "simulation.csv"), (err: unknown) => {
+          this.message.textContent = `CSV export failed: ${err instanceof Error ? err.message : String(err)}`;
+        });
+      } }, "Export CSV"),
       h("button", { type: "button", id: "sim-3d", onclick: () => void this.viewer.showAttitude(doc) }, "Show this attitude in the 3D view"),
       h("span", { class: "note", id: "sim-note" }, runNote(doc)),
     );

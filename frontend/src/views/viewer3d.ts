@@ -53,7 +53,7 @@ export class Viewer3D {
     if (this.visible()) void this.open();
     // a closed tab frees its viser server at once (else it is closed when idle)
     window.addEventListener("pagehide", () => {
-      if (this.view) void fetch(`/api/v1/viewer/views/${this.view.id}`, { method: "DELETE", keepalive: true });
+      if (this.view) void api.closeView(this.view.id);
     });
   }
 

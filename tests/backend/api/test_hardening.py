@@ -11,11 +11,12 @@ from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
+import httpx
 import pytest
 import yaml
 from fastapi.testclient import TestClient
 from orbitwright.api import create_app
-from orbitwright.api.middleware import JsonFormatter
+from orbitwright.api.middleware import DashboardFiles, JsonFormatter
 from orbitwright.core.config import DEFAULT_MAX_BODY_BYTES, Settings
 
 from tests.conftest import REPO
@@ -75,7 +76,9 @@ def guarded(tmp_path: Path) -> Iterator[TestClient]:
 def test_with_a_token_every_request_but_health_must_carry_it(guarded: TestClient) -> None:
     assert guarded.get("/api/health").status_code == 200
     for method, path in (("GET", "/api/v1/presets"), ("POST", "/api/v1/stability"),
-                         ("GET", "/api/v1/plans"), ("GET", "/openapi.json"), ("GET", "/docs")):
+                         ("GET", "/api/v1/plans"), ("GET", "/openapi.json"), ("GET", "/docs"),
+                         ("GET", "/api/v1/viewer"), ("POST", "/api/v1/viewer/views"),
+                         ("GET", "/api/v1/simulations/x/result.csv"), ("GET", "/api/v1/auth")):
         r = guarded.request(method, path, json=STABILITY)
         assert r.status_code == 401, path
         assert r.headers["www-authenticate"] == "Bearer"
@@ -85,6 +88,97 @@ def test_with_a_token_every_request_but_health_must_carry_it(guarded: TestClient
     r = guarded.post("/api/v1/stability", json=STABILITY,
                      headers={"Authorization": "Bearer s3cret"})
     assert r.status_code == 200 and r.json()["region"] == "lagrange"
+
+
+def _dashboard(root: Path) -> Path:
+    """A built dashboard as Vite leaves it: index.html and hashed assets."""
+    (root / "assets").mkdir(parents=True)
+    (root / "index.html").write_text("<!doctype html><title>Orbitwright</title>"
+                                     '<script type="module" src="/assets/index-abc.js"></script>')
+    (root / "assets" / "index-abc.js").write_text("console.log('dashboard')")
+    (root / "assets" / "index-abc.css").write_text("body { margin: 0 }")
+    return root
+
+
+@pytest.fixture
+def guarded_dashboard(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Iterator[TestClient]:
+    """The app with a bearer token serving a built dashboard; beside it a secret that must
+    never be served (outside the dashboard's directory)."""
+    dist = _dashboard(tmp_path / "dist")
+    (tmp_path / "secret.txt").write_text("not for you")
+    (dist / "assets" / "link.txt").symlink_to(tmp_path / "secret.txt")
+    monkeypatch.setenv("ORBITWRIGHT_FRONTEND_DIST", str(dist))
+    with _app(tmp_path / "data", token="s3cret") as c:
+        yield c
+
+
+def test_with_a_token_the_dashboard_files_load_without_it(guarded_dashboard: TestClient) -> None:
+    c = guarded_dashboard
+    for path in ("/", "/index.html", "/assets/index-abc.js", "/assets/index-abc.css"):
+        r = c.get(path)
+        assert r.status_code == 200, path
+        assert c.head(path).status_code == 200, path
+    assert "Orbitwright" in c.get("/").text
+    assert c.get("/assets/index-abc.js").headers["content-type"].startswith("text/javascript")
+    # but nothing else: not a file that is not there, not outside the directory, not through
+    # a symbolic link, not another method, not the API nor its documents
+    for method, path in (("GET", "/nothing.html"), ("GET", "/assets/"), ("GET", "/assets"),
+                         ("GET", "/assets/%2e%2e/%2e%2e/secret.txt"), ("GET", "/%2e%2e/secret.txt"),
+                         ("GET", "/assets/link.txt"), ("GET", "//index.html"),
+                         ("GET", "/assets/%2e/index-abc.js"),
+                         ("POST", "/"), ("PUT", "/index.html"), ("DELETE", "/assets/index-abc.js"),
+                         ("GET", "/api/v1/presets"), ("GET", "/api/v1/auth"),
+                         ("GET", "/openapi.json"), ("GET", "/docs"), ("GET", "/redoc"),
+                         ("GET", "/docs/oauth2-redirect"), ("GET", "/api/v1/nothing")):
+        # the raw path as sent (httpx would resolve dot segments and a leading "//")
+        url = httpx.URL("http://testserver", raw_path=path.encode())
+        r = c.request(method, url)
+        assert r.status_code == 401, (method, path)
+        assert "not for you" not in r.text
+    ok = {"Authorization": "Bearer s3cret"}
+    assert c.get("/api/v1/presets", headers=ok).status_code == 200
+    assert c.get("/nothing.html", headers=ok).status_code == 404
+    assert c.get("/api/health").status_code == 200
+
+
+def test_a_dashboard_file_never_opens_a_path_the_api_or_its_documents_own(
+        tmp_path: Path) -> None:
+    dist = _dashboard(tmp_path / "dist")
+    (dist / "api" / "v1").mkdir(parents=True)
+    (dist / "api" / "v1" / "presets").write_text("[]")
+    (dist / "openapi.json").write_text("{}")
+    (dist / "docs").write_text("")
+    files = DashboardFiles(dist, reserved=("/openapi.json", "/docs", None))
+    assert "/" in files and "/index.html" in files and "/assets/index-abc.js" in files
+    for path in ("/api/v1/presets", "/api", "/api/", "/openapi.json", "/docs", "", "index.html",
+                 "//index.html", "/assets/./index-abc.js", "/assets/../index.html",
+                 "/../dist/index.html", "/assets\\index-abc.js", "/index.html\0", None):
+        assert path not in files, path
+
+
+def test_the_auth_endpoint_says_whether_a_token_is_needed(tmp_path: Path,
+                                                          guarded: TestClient) -> None:
+    r = guarded.get("/api/v1/auth")
+    assert r.status_code == 401 and r.headers["www-authenticate"] == "Bearer"
+    assert "missing" in r.json()["detail"]
+    r = guarded.get("/api/v1/auth", headers={"Authorization": "Bearer wrong"})
+    assert r.status_code == 401 and "invalid" in r.json()["detail"]
+    r = guarded.get("/api/v1/auth", headers={"Authorization": "Bearer s3cret"})
+    assert r.status_code == 200 and r.json() == {"token_required": True}
+    with _app(tmp_path / "open") as c:
+        r = c.get("/api/v1/auth")
+        assert r.status_code == 200 and r.json() == {"token_required": False}
+
+
+def test_without_a_token_the_dashboard_and_the_api_are_open(tmp_path: Path,
+                                                            monkeypatch: pytest.MonkeyPatch
+                                                            ) -> None:
+    monkeypatch.setenv("ORBITWRIGHT_FRONTEND_DIST", str(_dashboard(tmp_path / "dist")))
+    with _app(tmp_path / "data") as c:
+        assert c.get("/").status_code == 200
+        assert c.get("/assets/index-abc.js").status_code == 200
+        assert c.get("/api/v1/presets").status_code == 200
+        assert c.get("/openapi.json").status_code == 200
 
 
 def test_cors_is_closed_unless_origins_are_configured(tmp_path: Path,

@@ -6,6 +6,12 @@ Plain ASGI (no ``BaseHTTPMiddleware``), in this order from the outside in::
 
 so that every answer is logged, an oversized body is refused before anything reads it, a
 CORS preflight is answered without a token, and a 401 still carries the CORS headers.
+
+With a token, the files of the built dashboard (``GET``/``HEAD`` of ``/`` and of the files in
+``ORBITWRIGHT_FRONTEND_DIST``: code and styles, no data) answer without it, so that a browser
+can load the page, which then asks for the token and sends it on every API call. Nothing under
+``/api/`` but :data:`PUBLIC_PATHS`, nor the OpenAPI document and its pages, is ever opened
+that way.
 """
 
 from __future__ import annotations
@@ -15,6 +21,8 @@ import json
 import logging
 import sys
 import time
+from collections.abc import Iterable
+from pathlib import Path
 from typing import Any
 
 from fastapi import FastAPI
@@ -152,16 +160,57 @@ class BodyLimit:
         await self.app(scope, replay, send)
 
 
-class BearerToken:
-    """When a token is configured, every request but :data:`PUBLIC_PATHS` must carry
-    ``Authorization: Bearer <token>`` (compared in constant time)."""
+class DashboardFiles:
+    """The static files of the built dashboard: ``path in files`` says whether a request path
+    names one of them (``/`` and a path ending in ``/`` name that directory's ``index.html``,
+    as :class:`starlette.staticfiles.StaticFiles` with ``html=True`` serves them).
 
-    def __init__(self, app: ASGIApp, token: str):
+    Never a path under ``/api`` or in ``reserved`` (the app's own pages, e.g. ``/docs``),
+    whatever the directory holds; no ``.``/``..`` segments and nothing outside the directory
+    (symbolic links resolved). Asked on every request, so a rebuilt dashboard is seen at once.
+    """
+
+    def __init__(self, root: Path, reserved: Iterable[str | None] = ()):
+        self.root = root.resolve()
+        self.reserved = frozenset(r for r in reserved if r)
+
+    def __contains__(self, path: object) -> bool:
+        if not isinstance(path, str) or not path.startswith("/"):
+            return False
+        if path in self.reserved or path == "/api" or path.startswith("/api/"):
+            return False
+        rel = path[1:]
+        if rel == "" or rel.endswith("/"):
+            rel += "index.html"
+        parts = rel.split("/")
+        if any(p in ("", ".", "..") or "\\" in p or "\0" in p for p in parts):
+            return False
+        try:
+            target = self.root.joinpath(*parts).resolve()
+            return target.is_relative_to(self.root) and target.is_file()
+        except (OSError, ValueError):
+            return False
+
+
+class BearerToken:
+    """When a token is configured, every request but :data:`PUBLIC_PATHS` and a ``GET`` or
+    ``HEAD`` of one of the ``dashboard`` files must carry ``Authorization: Bearer <token>``
+    (compared in constant time)."""
+
+    def __init__(self, app: ASGIApp, token: str, dashboard: DashboardFiles | None = None):
         self.app = app
         self.expected = f"Bearer {token}".encode()
+        self.dashboard = dashboard
+
+    def _public(self, scope: Scope) -> bool:
+        path = scope["path"]
+        if path in PUBLIC_PATHS:
+            return True
+        return (self.dashboard is not None and scope["type"] == "http"
+                and scope["method"] in ("GET", "HEAD") and path in self.dashboard)
 
     async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
-        if scope["type"] not in ("http", "websocket") or scope["path"] in PUBLIC_PATHS:
+        if scope["type"] not in ("http", "websocket") or self._public(scope):
             await self.app(scope, receive, send)
             return
         given = dict(scope["headers"]).get(b"authorization", b"")
@@ -179,10 +228,12 @@ class BearerToken:
         )(scope, receive, send)
 
 
-def install(app: FastAPI, settings: Settings) -> None:
-    """Add the middleware to ``app`` (the last added runs first)."""
+def install(app: FastAPI, settings: Settings, dashboard: DashboardFiles | None = None) -> None:
+    """Add the middleware to ``app`` (the last added runs first); ``dashboard``: the static
+    files that answer without the token."""
     if settings.token is not None:
-        app.add_middleware(BearerToken, token=settings.token.get_secret_value())
+        app.add_middleware(BearerToken, token=settings.token.get_secret_value(),
+                           dashboard=dashboard)
     if settings.cors_origins:
         app.add_middleware(
             CORSMiddleware, allow_origins=settings.cors_origins,
