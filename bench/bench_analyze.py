@@ -1,8 +1,9 @@
-"""Benchmark: ``analyze`` of a 100-step plan at 100 samples per step (10,000 instants).
+"""Benchmark: ``analyze`` of a 100-step plan at 100 samples per step (10,001 instants).
 
 Target (issue 2): ≤ 20 ms in the physics core. The baseline measured in the same run is one
-batched ``numpy.linalg.eigh`` of 10,000 3×3 matrices, the least work any analysis of 10,000
-inertia tensors must do; the ratio is what to compare across machines.
+batched ``numpy.linalg.eigh`` of 10,001 3×3 matrices, the least work any analysis of 10,000
+inertia tensors must do; the ratio is what to compare across machines. The core's two largest
+parts (the sampler, the stability assessment) are timed on their own as well.
 
 Run: ``.venv/bin/python bench/bench_analyze.py``
 """
@@ -20,6 +21,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from orbitwright import analysis
+from orbitwright.physics import stability
 from orbitwright.plan import convert
 from orbitwright.plan.schema import Plan
 
@@ -47,6 +49,9 @@ def main() -> None:
     repeat = 30
     t_base = best_of(lambda: np.linalg.eigh(sym), repeat)
     t_core = best_of(lambda: analysis.analyze(plan, n, sequence=seq), repeat)
+    t_sample = best_of(lambda: seq.sample(n), repeat)
+    inertia = result.configuration.inertia_kg_m2
+    t_assess = best_of(lambda: stability.assess(inertia, result.orbit.rate_rad_s), repeat)
     t_full = best_of(lambda: analysis.dumps(analysis.to_json(analysis.analyze(plan, n))), 10)
     t_json = best_of(lambda: analysis.dumps(analysis.to_json(result)), 10)
     t_std = best_of(lambda: json.dumps(analysis.to_json(result), default=np.ndarray.tolist), 3)
@@ -55,7 +60,11 @@ def main() -> None:
     print(f"instants: {instants}")
     print(f"baseline eigh of {instants} 3x3:        {1e3 * t_base:8.2f} ms")
     print(f"physics core (sample+assess+verdicts): {1e3 * t_core:8.2f} ms   "
-          f"ratio {t_core / t_base:6.1f}x baseline   target <= 20 ms")
+          f"ratio {t_core / t_base:6.2f}x baseline   target <= 20 ms")
+    print(f"  of which sampling (sequence.sample): {1e3 * t_sample:8.2f} ms   "
+          f"ratio {t_sample / t_base:6.2f}x")
+    print(f"  of which stability.assess:           {1e3 * t_assess:8.2f} ms   "
+          f"ratio {t_assess / t_base:6.2f}x")
     print(f"with plan conversion and JSON bytes:   {1e3 * t_full:8.2f} ms")
     print(f"JSON of the response (orjson):         {1e3 * t_json:8.2f} ms   "
           f"(standard json: {1e3 * t_std:.0f} ms)")

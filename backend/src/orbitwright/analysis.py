@@ -14,6 +14,7 @@ import orjson
 
 from orbitwright.physics import criteria, stability
 from orbitwright.physics.construction import Configuration, ConstructionSequence
+from orbitwright.physics.mass_properties import det3, trace3
 from orbitwright.physics.orbit import CircularOrbit
 from orbitwright.plan import convert
 from orbitwright.plan.schema import Plan
@@ -52,8 +53,8 @@ def analyze(plan: Plan, samples_per_step: int = DEFAULT_SAMPLES_PER_STEP,
     j = conf.inertia_kg_m2
     # a point or a line: the smallest principal moment vanishes, i.e. I_max ≥ I_mid + I_min
     # makes the triangle inequality an equality; the trace bounds the moments from above
-    tr = np.trace(j, axis1=-2, axis2=-1)
-    det = np.linalg.det(j)
+    tr = trace3(j)
+    det = det3(j)
     degenerate = det <= 1e-12 * (tr / 3.0) ** 3
     if np.any(degenerate):
         i = int(np.argmax(degenerate))

@@ -265,6 +265,38 @@ def test_sampled_history_agrees_with_pointwise_evaluation() -> None:
     np.testing.assert_allclose(conf.cg_m[1:], point.cg_m, atol=1e-12)
 
 
+def test_a_sampled_history_of_many_steps_agrees_with_evaluating_each_step() -> None:
+    # several motions of mixed kinds and order per step, steps where nothing moves, an add: the
+    # sampler batches the moving parts by kind and place and computes a still step once, but
+    # every instant must sum its parts in the order evaluate() does (up to the association of
+    # J + Steiner term, which differs between the two: rounding only)
+    pts = {f"p{k}": PointMass(10.0 + k, v3(k, -k, 2.0)) for k in range(3)}
+    initial = base() | {"turned": TURNED, "moved": MOVED, "mast": MAST} | pts
+    acts = all_actions()
+    steps = [
+        Step("all", (acts["move"], acts["extend"], acts["rotate"])),  # type: ignore[arg-type]
+        Step("wait", (Wait(30.0),)),
+        Step("two", (Rotate("p0", AXIS, PIVOT, -0.5, RATE), Move("p1", np.array(
+            [[1.0, -1.0, 2.0], [1.0, 3.0, 2.0], [4.0, 3.0, 2.0], [4.0, 3.0, 2.0]]), 0.5))),
+        Step("add", (Add("q", PointMass(3.0, v3(0, 9, 0))), Wait(10.0))),
+        Step("back", (Extend("mast", 2.0, 0.3), Move("p2", np.array([[2.0, -2.0, 2.0],
+                                                                   [2.0, -2.0, 9.0]]), 1.0))),
+        Step("instant", (Remove("q"),)),
+    ]
+    seq = ConstructionSequence(initial, steps)
+    conf = seq.sample(9)
+    for k in range(len(steps)):
+        rows = conf.step_index == k
+        point = seq.evaluate(k, conf.t_s[rows] - seq.step_start_s[k])
+        for name in ("t_s", "mass_kg", "cg_m", "cg_velocity_m_s", "inertia_kg_m2",
+                     "relative_momentum_kg_m2_s"):
+            x, y = getattr(conf, name)[rows], getattr(point, name)
+            np.testing.assert_allclose(x, y, rtol=0, atol=1e-14 * max(np.abs(y).max(), 1e-300),
+                                       err_msg=f"{name}, step {k}")
+    np.testing.assert_array_equal(conf.inertia_kg_m2[0],
+                                  seq.initial_configuration().inertia_kg_m2[0])
+
+
 # -- timing and sampling --------------------------------------------------------------------
 
 

@@ -1,6 +1,7 @@
 """Shapes, composite mass properties, principal axes and physical-tensor checks."""
 
 import math
+from itertools import permutations
 
 import numpy as np
 import pytest
@@ -12,6 +13,7 @@ from orbitwright.physics.mass_properties import (
     axes_with_normal,
     box,
     composite,
+    det3,
     explicit_inertia,
     inertia_defects,
     parallel_axis,
@@ -19,6 +21,8 @@ from orbitwright.physics.mass_properties import (
     principal_axes,
     principal_axis_offset_rad,
     rod_inertia,
+    symmetric_eigen,
+    trace3,
 )
 from scipy.spatial.transform import Rotation
 
@@ -254,6 +258,49 @@ def test_parallel_axis_term_is_m_times_r2_E_minus_r_rt() -> None:
     r = np.array([1.0, 2.0, 2.0])  # |r|² = 9
     expected = 2.0 * np.array([[8.0, -2.0, -2.0], [-2.0, 5.0, -4.0], [-2.0, -4.0, 5.0]])
     np.testing.assert_allclose(parallel_axis(2.0, r), expected, atol=1e-14)
+
+
+def test_parallel_axis_written_by_entries_equals_the_matrix_expression_exactly() -> None:
+    rng = np.random.default_rng(4)
+    r = rng.normal(size=(500, 3)) * 10.0 ** rng.integers(-6, 6, size=(500, 1))
+    r[::3, 1] = 0.0
+    r[::5, 2] = -0.0
+    m = rng.uniform(1.0, 1e5, size=500)
+    rr = np.sum(r * r, axis=-1)
+    expected = m[:, None, None] * (rr[:, None, None] * E - r[:, :, None] * r[:, None, :])
+    np.testing.assert_array_equal(parallel_axis(m, r), expected)
+    assert np.array_equal(np.signbit(parallel_axis(m, r)), np.signbit(expected))
+    assert parallel_axis(m[:4], r[0]).shape == (4, 3, 3)
+
+
+def test_trace3_and_det3_agree_with_numpy() -> None:
+    a = np.random.default_rng(5).normal(size=(200, 3, 3))
+    np.testing.assert_array_equal(trace3(a), np.trace(a, axis1=-2, axis2=-1))
+    np.testing.assert_allclose(det3(a), np.linalg.det(a), rtol=1e-12, atol=1e-13)
+    assert det3(np.eye(3)) == 1.0
+
+
+def test_principal_axes_of_a_batch_take_for_each_tensor_the_best_permutation_and_signs(
+) -> None:
+    # tensors turned far enough that the eigenvectors come out of the structure order, mixed
+    # with ones that do not: the batch reorders only some of them
+    rng = np.random.default_rng(6)
+    r = Rotation.random(60, random_state=7).as_matrix()
+    r[::2] = Rotation.from_rotvec(0.05 * rng.normal(size=(30, 3))).as_matrix()
+    d = np.zeros((60, 3, 3))
+    d[:, [0, 1, 2], [0, 1, 2]] = rng.uniform(1.0, 3.0, size=(60, 3))
+    j = r @ d @ np.swapaxes(r, -1, -2)
+    moments, axes = principal_axes(j)
+    w, v = symmetric_eigen(j)  # no products small enough to be zeroed here
+    reordered = 0
+    for k in range(len(j)):
+        best = max(permutations(range(3)), key=lambda p: np.prod(np.abs(v[k][[0, 1, 2], p])))
+        reordered += best != (0, 1, 2)
+        signs = np.where(np.diagonal(v[k][:, best]) < 0, -1.0, 1.0)
+        np.testing.assert_array_equal(moments[k], w[k][list(best)])
+        np.testing.assert_array_equal(axes[k], v[k][:, best] * signs)
+        assert np.linalg.det(axes[k]) > 0.0
+    assert 0 < reordered < 30  # some, not all: the rotated half
 
 
 def test_composite_of_nothing_or_of_no_mass_raises() -> None:

@@ -41,8 +41,9 @@ Motion models
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -58,7 +59,7 @@ _EYE = np.eye(3)
 
 def _cross(a: FloatArray, b: FloatArray) -> FloatArray:
     """Row-wise cross product of ``(n, 3)`` arrays (``numpy.cross`` without its overhead)."""
-    out = np.empty(np.broadcast_shapes(a.shape, b.shape))
+    out = np.empty(np.broadcast(a, b).shape)
     out[..., 0] = a[..., 1] * b[..., 2] - a[..., 2] * b[..., 1]
     out[..., 1] = a[..., 2] * b[..., 0] - a[..., 0] * b[..., 2]
     out[..., 2] = a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
@@ -68,6 +69,15 @@ def _cross(a: FloatArray, b: FloatArray) -> FloatArray:
 def _matvec(m: FloatArray, v: FloatArray) -> FloatArray:
     """Row-wise ``m @ v`` for ``(n, 3, 3)`` and ``(n, 3)``."""
     return np.asarray((m @ v[..., None])[..., 0])
+
+
+def _local_times(durations: FloatArray, counts: IntArray, samples: int) -> FloatArray:
+    """Step-local sample times, step after step: ``samples`` evenly spaced from 0 to the
+    duration inclusive (``numpy.linspace``) where ``counts`` is more than one, else one at 0."""
+    tau = np.zeros(int(counts.sum()))
+    lasting = counts > 1
+    tau[np.repeat(lasting, counts)] = np.linspace(0.0, durations[lasting], samples, axis=-1).ravel()
+    return tau
 
 
 # -- actions ---------------------------------------------------------------------------------
@@ -153,25 +163,49 @@ class SequenceError(ValueError):
 
 @dataclass(frozen=True)
 class PartState:
-    """Mass properties of one part over step-local times ``tau`` (``n`` samples)."""
+    """Mass properties of moving parts at ``n`` instants; row ``i`` is one part at one
+    step-local time (a batch may hold several parts of one kind, see :meth:`_Motion.states`).
+    A quantity that is the same at every instant may come as a single row that broadcasts."""
 
-    mass_kg: float
+    mass_kg: FloatArray  # (n,)
     cg_m: FloatArray  # (n, 3)
     cg_velocity_m_s: FloatArray  # (n, 3)
-    cg_acceleration_m_s2: FloatArray  # (n, 3)
+    cg_acceleration_m_s2: FloatArray | None  # (n, 3); None unless asked for (``rates``)
     inertia_kg_m2: FloatArray  # (n, 3, 3) about own CG
-    inertia_rate_kg_m2_s: FloatArray  # (n, 3, 3)
+    inertia_rate_kg_m2_s: FloatArray | None  # (n, 3, 3); None unless asked for (``rates``)
     rate_rad_s: FloatArray  # (n, 3) angular velocity relative to the base
 
 
+def _per_row(values: Sequence[ArrayLike], which: IntArray) -> FloatArray:
+    """``values[which[i]]`` for every row ``i``: the parameter of the motion row ``i`` is of
+    (for a single motion, its value as one row, which broadcasts over all)."""
+    if len(values) == 1:
+        return np.asarray(values[0], dtype=float)[None]
+    return np.take(np.asarray(values, dtype=float), which, axis=0)
+
+
 class _Motion:
-    """A part's prescribed motion during one step."""
+    """A part's prescribed motion during one step.
+
+    :meth:`states` evaluates several motions of one kind at once: row ``i`` of ``tau`` is a
+    step-local time of motion ``which[i]``, so that a whole history costs one call per kind of
+    motion instead of one per step. Every row is computed with the same operations as a motion
+    alone would be.
+    """
 
     duration_s: float
     body: Body
 
-    def state(self, tau: FloatArray) -> PartState:
+    @classmethod
+    def states(cls, motions: Sequence[Any], tau: FloatArray, which: IntArray,
+               rates: bool = True) -> PartState:
+        """Mass properties of ``motions[which[i]]`` at step-local time ``tau[i]``; the CG
+        acceleration and the inertia rate only with ``rates``."""
         raise NotImplementedError
+
+    def state(self, tau: FloatArray) -> PartState:
+        """Mass properties of the part over step-local times ``tau``, rates included."""
+        return self.states([self], tau, np.zeros(tau.shape[0], dtype=np.int64))
 
     def final(self) -> Body:
         raise NotImplementedError
@@ -181,12 +215,14 @@ class _Motion:
         raise NotImplementedError
 
 
-def _const(v: FloatArray, n: int) -> FloatArray:
-    return np.broadcast_to(v, (n, *v.shape)).copy()
-
-
 @dataclass
 class _MoveMotion(_Motion):
+    r"""Carried along straight segments at constant speed :math:`v`: at arc length
+    :math:`s = \min(v\tau, s_{end})` on segment k (from waypoint :math:`\mathbf{p}_k`, unit
+    direction :math:`\mathbf{d}_k`, at arc length :math:`s_k`) the CG is
+    :math:`\mathbf{c}_0 + \mathbf{p}_k + (s - s_k)\mathbf{d}_k - \mathbf{p}_0`, its velocity
+    :math:`v\mathbf{d}_k` while moving."""
+
     body: Body
     path_m: FloatArray
     speed_m_s: float
@@ -202,33 +238,61 @@ class _MoveMotion(_Motion):
         self.dirs[keep] = d[keep] / self.seg_len[keep, None]
         self.cum = np.concatenate([[0.0], np.cumsum(self.seg_len)])
         self.duration_s = float(self.cum[-1] / self.speed_m_s)
+        self.cg0, self.j0 = self.body.cg_m, self.body.inertia_cg_kg_m2
 
-    def _position(self, s: FloatArray) -> tuple[FloatArray, IntArray]:
-        k = np.clip(np.searchsorted(self.cum, s, side="right") - 1, 0, len(self.seg_len) - 1)
-        pos = self.path_m[k] + (s - self.cum[k])[:, None] * self.dirs[k]
-        return pos, k
+    @staticmethod
+    def _along(motions: Sequence[_MoveMotion], which: IntArray, s: FloatArray
+               ) -> tuple[FloatArray, FloatArray]:
+        """Point at arc length ``s`` on the path of ``motions[which]`` and the unit direction
+        of its segment (the segment is the number of waypoints passed, the last one at the
+        end of the path)."""
+        size = max(len(m.cum) for m in motions)
+        cum = np.full((len(motions), size), np.inf)  # past a path's end: never passed
+        path = np.zeros((len(motions), size, 3))
+        dirs = np.zeros((len(motions), size - 1, 3))
+        for i, m in enumerate(motions):
+            cum[i, : len(m.cum)], path[i, : len(m.cum)], dirs[i, : len(m.dirs)] = (
+                m.cum, m.path_m, m.dirs)
+        last = np.take(np.array([len(m.seg_len) - 1 for m in motions]), which)
+        k = np.minimum(np.sum(np.take(cum, which, axis=0)[:, 1:] <= s[:, None], axis=1), last)
+        at = which * size + k  # waypoint k of the row's path, in the flattened arrays
+        direction = np.take(dirs.reshape(-1, 3), which * (size - 1) + k, axis=0)
+        pos = np.take(path.reshape(-1, 3), at, axis=0) + (
+            s - np.take(cum.reshape(-1), at))[:, None] * direction
+        return pos, direction
 
-    def state(self, tau: FloatArray) -> PartState:
+    @classmethod
+    def states(cls, motions: Sequence[_MoveMotion], tau: FloatArray, which: IntArray,
+               rates: bool = True) -> PartState:
         n = tau.shape[0]
-        s = np.minimum(self.speed_m_s * tau, self.cum[-1])
-        pos, k = self._position(s)
-        moving = (tau < self.duration_s)[:, None]
-        c = self.body.cg_m + (pos - self.path_m[0])
-        v = np.where(moving, self.speed_m_s * self.dirs[k], 0.0)
-        j = _const(self.body.inertia_cg_kg_m2, n)
-        z3 = np.zeros((n, 3))
-        return PartState(self.body.mass_kg, c, v, z3, j, np.zeros((n, 3, 3)), z3.copy())
+        speed = _per_row([m.speed_m_s for m in motions], which)
+        s = np.minimum(speed * tau, _per_row([m.cum[-1] for m in motions], which))
+        pos, direction = cls._along(motions, which, s)
+        moving = (tau < _per_row([m.duration_s for m in motions], which))[:, None]
+        c = _per_row([m.cg0 for m in motions], which) + (
+            pos - _per_row([m.path_m[0] for m in motions], which))
+        v = np.where(moving, speed[:, None] * direction, 0.0)
+        j = _per_row([m.j0 for m in motions], which)
+        mass = _per_row([m.body.mass_kg for m in motions], which)
+        a, jd = (np.zeros((n, 3)), np.zeros((n, 3, 3))) if rates else (None, None)
+        return PartState(mass, c, v, a, j, jd, np.zeros((n, 3)))
 
     def final(self) -> Body:
         return self.body.translated(self.path_m[-1] - self.path_m[0])
 
     def body_at(self, tau_s: float) -> Body:
-        pos, _ = self._position(np.array([min(self.speed_m_s * tau_s, self.cum[-1])]))
+        s = np.array([min(self.speed_m_s * tau_s, self.cum[-1])])
+        pos, _ = self._along([self], np.zeros(1, dtype=np.int64), s)
         return self.body.translated(pos[0] - self.path_m[0])
 
 
 @dataclass
 class _ExtendMotion(_Motion):
+    r"""A rod deploying from its fixed start along its axis :math:`\mathbf{u}` at speed
+    :math:`\pm v` to length :math:`L(\tau) = L_0 \pm v\min(\tau, T)`; its mass stays uniform over
+    the length, so :math:`\mathbf{c} = \mathbf{s} + \tfrac12 L\mathbf{u}` and
+    :math:`\mathbf{J} = \tfrac{m}{12}L^2(E - \mathbf{u}\mathbf{u}^T)`."""
+
     body: Rod
     to_length_m: float
     speed_m_s: float
@@ -238,20 +302,28 @@ class _ExtendMotion(_Motion):
         self.sign = 1.0 if self.to_length_m >= self.l0 else -1.0
         self.duration_s = abs(self.to_length_m - self.l0) / self.speed_m_s
         self.u = self.body.axis
+        self.perp = _EYE - np.outer(self.u, self.u)
+        self.start = np.asarray(self.body.start_m, dtype=float)
 
-    def state(self, tau: FloatArray) -> PartState:
+    @classmethod
+    def states(cls, motions: Sequence[_ExtendMotion], tau: FloatArray, which: IntArray,
+               rates: bool = True) -> PartState:
         n = tau.shape[0]
-        length = self.l0 + self.sign * self.speed_m_s * np.minimum(tau, self.duration_s)
-        rate = np.where(tau < self.duration_s, self.sign * self.speed_m_s, 0.0)
-        start = np.asarray(self.body.start_m, dtype=float)
-        c = start + 0.5 * length[:, None] * self.u
-        v = 0.5 * rate[:, None] * self.u
-        perp = _EYE - np.outer(self.u, self.u)
-        m = self.body.mass_kg
-        j = (m / 12.0) * (length**2)[:, None, None] * perp
-        jd = (m / 6.0) * (length * rate)[:, None, None] * perp
-        z3 = np.zeros((n, 3))
-        return PartState(m, c, v, z3, j, jd, z3.copy())
+        duration = _per_row([m.duration_s for m in motions], which)
+        speed = _per_row([m.sign * m.speed_m_s for m in motions], which)  # signed
+        length = _per_row([m.l0 for m in motions], which) + speed * np.minimum(tau, duration)
+        rate = np.where(tau < duration, speed, 0.0)
+        start = _per_row([m.start for m in motions], which)
+        u = _per_row([m.u for m in motions], which)
+        c = start + 0.5 * length[:, None] * u
+        v = 0.5 * rate[:, None] * u
+        perp = _per_row([m.perp for m in motions], which)
+        mass = _per_row([m.body.mass_kg for m in motions], which)
+        j = (mass / 12.0)[:, None, None] * (length**2)[:, None, None] * perp
+        if not rates:
+            return PartState(mass, c, v, None, j, None, np.zeros((n, 3)))
+        jd = (mass / 6.0)[:, None, None] * (length * rate)[:, None, None] * perp
+        return PartState(mass, c, v, np.zeros((n, 3)), j, jd, np.zeros((n, 3)))
 
     def final(self) -> Body:
         return self.body.with_length(self.to_length_m)
@@ -263,6 +335,13 @@ class _ExtendMotion(_Motion):
 
 @dataclass
 class _RotateMotion(_Motion):
+    r"""Turned rigidly by :math:`\alpha(\tau) = \pm\omega\min(\tau, T)` about the unit axis
+    :math:`\mathbf{u}` through the pivot :math:`\mathbf{p}`:
+    :math:`\mathbf{c} = \mathbf{p} + R(\mathbf{c}_0 - \mathbf{p})`,
+    :math:`\mathbf{J} = R\mathbf{J}_0R^T`, with Rodrigues' formula
+    :math:`R = E + \sin\alpha\,[\mathbf{u}]_\times + (1 - \cos\alpha)[\mathbf{u}]_\times^2`
+    (:func:`orbitwright.physics.rotations.rotation_matrix`)."""
+
     body: Body
     axis: FloatArray
     pivot_m: FloatArray
@@ -273,22 +352,32 @@ class _RotateMotion(_Motion):
         self.u = self.axis / np.linalg.norm(self.axis)
         self.sign = 1.0 if self.angle_rad >= 0 else -1.0
         self.duration_s = abs(self.angle_rad) / self.rate_rad_s
+        # [u]x and [u]x² as rotation_matrix builds them (it normalises its axis again)
+        self.ux = skew(self.u / np.linalg.norm(self.u))
+        self.ux2 = self.ux @ self.ux
+        self.arm0 = self.body.cg_m - self.pivot_m
+        self.omega = self.sign * self.rate_rad_s * self.u
+        self.j0 = self.body.inertia_cg_kg_m2
 
-    def state(self, tau: FloatArray) -> PartState:
-        alpha = self.sign * self.rate_rad_s * np.minimum(tau, self.duration_s)
-        r = rotation_matrix(self.u, alpha)  # (n, 3, 3)
-        r0 = self.body.cg_m - self.pivot_m
-        arm = r @ r0
-        c = self.pivot_m + arm
-        moving = tau < self.duration_s
-        w = np.where(moving[:, None], self.sign * self.rate_rad_s * self.u, 0.0)
+    @classmethod
+    def states(cls, motions: Sequence[_RotateMotion], tau: FloatArray, which: IntArray,
+               rates: bool = True) -> PartState:
+        duration = _per_row([m.duration_s for m in motions], which)
+        rate = _per_row([m.sign * m.rate_rad_s for m in motions], which)  # signed
+        alpha = (rate * np.minimum(tau, duration))[:, None, None]
+        r = (_EYE + np.sin(alpha) * _per_row([m.ux for m in motions], which)
+             + (1.0 - np.cos(alpha)) * _per_row([m.ux2 for m in motions], which))
+        arm = _matvec(r, _per_row([m.arm0 for m in motions], which))
+        c = _per_row([m.pivot_m for m in motions], which) + arm
+        w = np.where((tau < duration)[:, None], _per_row([m.omega for m in motions], which), 0.0)
         v = _cross(w, arm)
-        a = _cross(w, v)
-        j0 = self.body.inertia_cg_kg_m2
+        j0 = _per_row([m.j0 for m in motions], which)
         j = r @ j0 @ np.swapaxes(r, -1, -2)
+        mass = _per_row([m.body.mass_kg for m in motions], which)
+        if not rates:
+            return PartState(mass, c, v, None, j, None, w)
         wx = skew(w)
-        jd = wx @ j - j @ wx
-        return PartState(self.body.mass_kg, c, v, a, j, jd, w)
+        return PartState(mass, c, v, _cross(w, v), j, wx @ j - j @ wx, w)
 
     def final(self) -> Body:
         return self.body.rotated(rotation_matrix(self.u, self.angle_rad), self.pivot_m)
@@ -553,11 +642,11 @@ class ConstructionSequence:
         tau = np.atleast_1d(np.asarray(tau_s, dtype=float))
         n = tau.shape[0]
         states = [mo.state(tau) for mo in p.motions]
-        mass = np.full(n, p.static_mass + sum(s.mass_kg for s in states))
+        mass = np.full(n, p.static_mass + sum(mo.body.mass_kg for mo in p.motions))
         first = np.tile(p.static_first, (n, 1))
         second = np.tile(p.static_second, (n, 1, 1))
         for s in states:
-            first = first + s.mass_kg * s.cg_m
+            first = first + s.mass_kg[:, None] * s.cg_m
             second = second + s.inertia_kg_m2 + parallel_axis(s.mass_kg, s.cg_m)
         return self._assemble(
             p.start_s + tau, np.full(n, step_index, dtype=np.int64), mass, first, second, states
@@ -578,17 +667,20 @@ class ConstructionSequence:
         h = np.zeros((n, 3))
         h_rate = np.zeros((n, 3))
         for s in states:
-            first_rate += s.mass_kg * s.cg_velocity_m_s
-            first_acc += s.mass_kg * s.cg_acceleration_m_s2
+            acc, jd = s.cg_acceleration_m_s2, s.inertia_rate_kg_m2_s
+            assert acc is not None and jd is not None  # evaluate() computes the rates
+            m = s.mass_kg[:, None]
+            first_rate += m * s.cg_velocity_m_s
+            first_acc += m * acc
             cv = np.sum(s.cg_m * s.cg_velocity_m_s, axis=-1)
             outer = s.cg_velocity_m_s[:, :, None] * s.cg_m[:, None, :]
-            second_rate += s.inertia_rate_kg_m2_s + s.mass_kg * (
+            second_rate += jd + m[..., None] * (
                 2.0 * cv[:, None, None] * _EYE - outer - np.swapaxes(outer, -1, -2)
             )
-            h += s.mass_kg * _cross(s.cg_m, s.cg_velocity_m_s)
+            h += m * _cross(s.cg_m, s.cg_velocity_m_s)
             h += _matvec(s.inertia_kg_m2, s.rate_rad_s)
-            h_rate += s.mass_kg * _cross(s.cg_m, s.cg_acceleration_m_s2)
-            h_rate += _matvec(s.inertia_rate_kg_m2_s, s.rate_rad_s)
+            h_rate += m * _cross(s.cg_m, acc)
+            h_rate += _matvec(jd, s.rate_rad_s)
         cg_v = first_rate / mass[:, None]
         cg_a = first_acc / mass[:, None]
         if states:
@@ -607,42 +699,81 @@ class ConstructionSequence:
         """The structure at t = 0, then ``samples_per_step`` evenly spaced instants of every
         step from its start to its end inclusive (one instant for a step of zero duration).
 
-        Vectorised over the whole history (the static parts of every step are broadcast, each
-        moving part adds its own samples), so a 10,000-instant history costs a few
-        milliseconds. The rate fields are not computed (``None``); use :meth:`evaluate` for them.
+        Vectorised over the whole history: a step where nothing moves is computed once and
+        repeated over its instants, and the moving parts of one kind are evaluated together
+        (:meth:`_motion_batches`), so a 10,000-instant history costs a few milliseconds. The
+        rate fields are not computed (``None``); use :meth:`evaluate` for them.
         """
         if samples_per_step < 2:
             raise ValueError("samples_per_step must be at least 2")
         steps = self._prepared
         counts = np.array([1] + [samples_per_step if p.duration_s > 0 else 1 for p in steps])
+        durations = np.array([0.0] + [p.duration_s for p in steps])
+        tau = _local_times(durations, counts, samples_per_step)
+        t = np.repeat(np.array([0.0] + [p.start_s for p in steps]), counts) + tau
+        idx = np.repeat(np.arange(-1, len(steps), dtype=np.int64), counts)
+        # the instants computed: every one of a step with motions, the first of any other
+        moves = np.array([False] + [bool(p.motions) for p in steps])
+        computed = np.repeat(moves, counts)
+        computed[np.cumsum(counts) - counts] = True
+        repeats = np.diff(np.append(np.flatnonzero(computed), len(t)))
+        columns = self._composite(tau[computed], np.where(moves, counts, 1))
+        mass, cg, cg_v, inertia, h = (np.repeat(c, repeats, axis=0) for c in columns)
+        return Configuration(t, idx, mass, cg, cg_v, inertia, None, h, None)
+
+    def _composite(self, tau: FloatArray, counts: IntArray
+                   ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray]:
+        r"""Mass, CG, CG velocity, inertia about the CG and **h** at step-local times ``tau``:
+        ``counts[0]`` instants of the initial structure, then ``counts[k + 1]`` of step k.
+
+        Each instant sums the static parts of its step (prepared) and its moving parts
+        (parallel-axis theorem about the origin, then moved to the CG):
+        :math:`\mathbf{I} = \sum_i[\mathbf{J}_i + m_i(|\mathbf{c}_i|^2E
+        - \mathbf{c}_i\mathbf{c}_i^T)] - M(|\mathbf{C}|^2E - \mathbf{C}\mathbf{C}^T)`,
+        :math:`\mathbf{h} = \sum_i[m_i\mathbf{c}_i\times\dot{\mathbf{c}}_i
+        + \mathbf{J}_i\boldsymbol\omega_i] - M\mathbf{C}\times\dot{\mathbf{C}}`.
+        """
+        steps = self._prepared
         offsets = np.concatenate([[0], np.cumsum(counts)])
-        n = int(offsets[-1])
         m0, f0, s0 = _sums(list(self.initial.values()), self._props)
         mass = np.repeat(np.array([m0] + [p.static_mass for p in steps]), counts)
         first = np.repeat(np.array([f0] + [p.static_first for p in steps]), counts, axis=0)
         second = np.repeat(np.array([s0] + [p.static_second for p in steps]), counts, axis=0)
-        idx = np.repeat(np.arange(-1, len(steps), dtype=np.int64), counts)
-        t = np.zeros(n)
-        first_rate = np.zeros((n, 3))
-        h = np.zeros((n, 3))
-        for k, p in enumerate(steps):
-            sl = slice(int(offsets[k + 1]), int(offsets[k + 2]))
-            tau = np.linspace(0.0, p.duration_s, int(counts[k + 1]))
-            t[sl] = p.start_s + tau
-            for mo in p.motions:
-                st = mo.state(tau)
-                mass[sl] += st.mass_kg
-                first[sl] += st.mass_kg * st.cg_m
-                second[sl] += st.inertia_kg_m2 + parallel_axis(st.mass_kg, st.cg_m)
-                first_rate[sl] += st.mass_kg * st.cg_velocity_m_s
-                h[sl] += st.mass_kg * _cross(st.cg_m, st.cg_velocity_m_s)
-                h[sl] += _matvec(st.inertia_kg_m2, st.rate_rad_s)
+        first_rate = np.zeros((len(tau), 3))
+        h = np.zeros((len(tau), 3))
+        for rows, st in self._motion_batches(tau, offsets):
+            m = st.mass_kg[:, None]
+            mass[rows] += st.mass_kg
+            first[rows] += m * st.cg_m
+            second[rows] += st.inertia_kg_m2 + parallel_axis(st.mass_kg, st.cg_m)
+            first_rate[rows] += m * st.cg_velocity_m_s
+            h[rows] += m * _cross(st.cg_m, st.cg_velocity_m_s)
+            # J ω is ±0 where ω = 0, and x ± 0 = x for any x but -0, which a sum that
+            # starts at +0 never is: a batch that does not turn adds nothing
+            if np.any(st.rate_rad_s):
+                h[rows] += _matvec(st.inertia_kg_m2, st.rate_rad_s)
         cg = first / mass[:, None]
         inertia = second - parallel_axis(mass, cg)
         inertia = 0.5 * (inertia + np.swapaxes(inertia, -1, -2))
         cg_v = first_rate / mass[:, None]
         h = h - mass[:, None] * _cross(cg, cg_v)
-        return Configuration(t, idx, mass, cg, cg_v, inertia, None, h, None)
+        return mass, cg, cg_v, inertia, h
+
+    def _motion_batches(self, tau: FloatArray, offsets: IntArray
+                        ) -> Iterator[tuple[IntArray, PartState]]:
+        """The moving parts of every step at their sample times ``tau`` (rows
+        ``offsets[k + 1]:offsets[k + 2]`` for step k), one batch per kind of motion and place
+        in the step's list of motions: the first motions of all steps come before the second
+        ones, so that every instant adds its parts in the order :meth:`evaluate` does."""
+        batches: dict[tuple[int, type[_Motion]], list[tuple[int, _Motion]]] = {}
+        for k, p in enumerate(self._prepared):
+            for place, mo in enumerate(p.motions):
+                batches.setdefault((place, type(mo)), []).append((k, mo))
+        for (_, kind), members in sorted(batches.items(), key=lambda b: b[0][0]):
+            ranges = [np.arange(offsets[k + 1], offsets[k + 2]) for k, _ in members]
+            rows = np.concatenate(ranges)
+            which = np.repeat(np.arange(len(members)), [len(r) for r in ranges])
+            yield rows, kind.states([mo for _, mo in members], tau[rows], which, rates=False)
 
     def locate(self, t_s: float) -> tuple[int, float]:
         """``(step_index, tau_s)`` of absolute time ``t_s`` (the later step at a boundary;

@@ -259,14 +259,23 @@ def axes_with_normal(normal: ArrayLike) -> FloatArray:
 def parallel_axis(mass_kg: ArrayLike, offset_m: ArrayLike) -> FloatArray:
     r"""Steiner term :math:`m(\lVert\boldsymbol\rho\rVert^2 E - \boldsymbol\rho\boldsymbol\rho^T)`.
 
-    Shapes: ``mass_kg (...)``, ``offset_m (..., 3)`` → ``(..., 3, 3)``.
+    Shapes: ``mass_kg (...)``, ``offset_m (..., 3)`` → ``(..., 3, 3)``. Written entry by entry
+    (diagonal :math:`m(\rho^2 - \rho_i^2)`, off-diagonal :math:`m(0 - \rho_i\rho_j)`): the
+    same arithmetic as the matrix expression, without its ``(..., 3, 3)`` temporaries.
     """
     r = np.asarray(offset_m, dtype=float)
     m = np.asarray(mass_kg, dtype=float)
-    rr = np.sum(r * r, axis=-1)
-    return np.asarray(
-        m[..., None, None] * (rr[..., None, None] * _EYE - r[..., :, None] * r[..., None, :])
-    )
+    x, y, z = r[..., 0], r[..., 1], r[..., 2]
+    xx, yy, zz = x * x, y * y, z * z
+    rr = xx + yy + zz
+    out = np.empty((*np.broadcast(m, rr).shape, 3, 3))
+    out[..., 0, 0] = m * (rr - xx)
+    out[..., 1, 1] = m * (rr - yy)
+    out[..., 2, 2] = m * (rr - zz)
+    out[..., 0, 1] = out[..., 1, 0] = m * (0.0 - x * y)
+    out[..., 0, 2] = out[..., 2, 0] = m * (0.0 - x * z)
+    out[..., 1, 2] = out[..., 2, 1] = m * (0.0 - y * z)
+    return out
 
 
 @dataclass(frozen=True)
@@ -330,6 +339,7 @@ def symmetric_eigen(a: ArrayLike, rel_tol: float = 1e-15, max_sweeps: int = 12
     e = {(i, j): flat[:, i, j].copy() for i in range(3) for j in range(i, 3)}
     v = [[np.full(flat.shape[0], 1.0 if i == j else 0.0) for j in range(3)] for i in range(3)]
     scale2 = sum((2.0 if i != j else 1.0) * x * x for (i, j), x in e.items())
+    zero = np.zeros(flat.shape[0])
     for _ in range(max_sweeps):
         off = e[0, 1] ** 2 + e[0, 2] ** 2 + e[1, 2] ** 2
         if not np.any(off > rel_tol * rel_tol * scale2):
@@ -347,15 +357,20 @@ def symmetric_eigen(a: ArrayLike, rel_tol: float = 1e-15, max_sweeps: int = 12
             sn = t * c
             rp, rq = (min(r, p), max(r, p)), (min(r, q), max(r, q))
             arp, arq = e[rp], e[rq]
-            e[p, p] = e[p, p] - t * apq
-            e[q, q] = e[q, q] + t * apq
-            e[p, q] = np.zeros_like(apq)
+            shift = t * apq
+            e[p, p] = e[p, p] - shift
+            e[q, q] = e[q, q] + shift
+            e[p, q] = zero  # never modified in place
             e[rp], e[rq] = c * arp - sn * arq, sn * arp + c * arq
             for row in v:
                 vp, vq = row[p], row[q]
                 row[p], row[q] = c * vp - sn * vq, sn * vp + c * vq
-    w = np.stack([e[0, 0], e[1, 1], e[2, 2]], axis=-1)
-    vec = np.stack([np.stack(row, axis=-1) for row in v], axis=-2)
+    w = np.empty(flat.shape[:-1])
+    vec = np.empty(flat.shape)
+    for i in range(3):
+        w[:, i] = e[i, i]
+        for k in range(3):
+            vec[:, i, k] = v[i][k]
     return w.reshape(shape[:-1]), vec.reshape(shape)
 
 
@@ -380,7 +395,7 @@ def principal_axes(inertia_kg_m2: ArrayLike) -> tuple[FloatArray, FloatArray]:
         ``(..., 3, 3)``: column k is the principal axis assigned to structure axis k.
     """
     j = np.asarray(inertia_kg_m2, dtype=float)
-    tr = np.trace(j, axis1=-2, axis2=-1)[..., None, None]
+    tr = trace3(j)[..., None, None]
     off = ~np.eye(3, dtype=bool)
     small = off & (np.abs(j) <= ROUNDOFF_PRODUCT_RATIO * np.abs(tr))
     j = np.where(small, 0.0, j)
@@ -388,20 +403,69 @@ def principal_axes(inertia_kg_m2: ArrayLike) -> tuple[FloatArray, FloatArray]:
     # score of each permutation: prod |v[k, perm[k]]|
     absv = np.abs(v)
     scores = np.prod(absv[..., np.arange(3)[None, :], _PERMS], axis=-1)  # (..., 6)
-    best = _PERMS[np.argmax(scores, axis=-1)]  # (..., 3)
-    moments = np.take_along_axis(w, best, axis=-1)
-    axes = np.take_along_axis(v, best[..., None, :], axis=-1)
+    moments, axes = _permuted(w, v, np.argmax(scores, axis=-1))
+    return moments, axes * _axis_signs(axes)
+
+
+_PERM_ENTRIES = (3 * np.arange(3)[:, None] + _PERMS[:, None, :]).reshape(6, 9)
+"""For each permutation p, the flat indices ``3 r + p[k]`` of the entries ``v[r, p[k]]`` that
+make up the permuted matrix, in row-major order of ``(r, k)``."""
+
+
+def _permuted(w: FloatArray, v: FloatArray, perm: NDArray[np.intp]
+              ) -> tuple[FloatArray, FloatArray]:
+    """``w[..., p]`` and the columns ``v[..., :, p]`` for the permutation ``p = _PERMS[perm]``
+    of each matrix. Jacobi rotations leave almost every set of eigenvectors in the order of
+    the structure axes (``perm`` = 0); only the others are gathered."""
+    moved = np.flatnonzero(perm)
+    if moved.size == 0:
+        return w, v
+    p = perm.reshape(-1)[moved]
+    w3, v9 = w.reshape(-1, 3).copy(), v.reshape(-1, 9).copy()
+    w3[moved] = np.take(w3.reshape(-1), 3 * moved[:, None] + _PERMS[p])
+    v9[moved] = np.take(v9.reshape(-1), 9 * moved[:, None] + _PERM_ENTRIES[p])
+    return w3.reshape(w.shape), v9.reshape(v.shape)
+
+
+def _axis_signs(axes: FloatArray) -> FloatArray:
+    r"""Column signs ``(..., 1, 3)`` (±1) that make every axis point along its structure axis
+    (:math:`v_{kk} \ge 0`) and the set right-handed (:math:`\det > 0`).
+
+    A left-handed set (possible only with round-off on a degenerate pair) has the column with
+    the smallest diagonal, the one least tied to its structure axis, flipped back.
+    """
     diag = np.diagonal(axes, axis1=-2, axis2=-1)
-    axes = axes * np.where(diag < 0, -1.0, 1.0)[..., None, :]
-    det = np.linalg.det(axes)
-    # A left-handed set (possible only with round-off on a degenerate pair): flip the column
-    # with the smallest diagonal, the one least tied to its structure axis.
-    flip = np.argmin(np.abs(np.diagonal(axes, axis1=-2, axis2=-1)), axis=-1)
-    sign = np.where(
-        (det < 0)[..., None] & (np.arange(3) == flip[..., None]), -1.0, 1.0
+    sign = np.where(diag < 0, -1.0, 1.0)
+    # det(V diag(s)) = s_x s_y s_z det V
+    left = det3(axes) * (sign[..., 0] * sign[..., 1] * sign[..., 2]) < 0
+    if np.any(left):
+        flip = np.argmin(np.abs(diag), axis=-1)
+        sign = np.where(left[..., None] & (np.arange(3) == flip[..., None]), -sign, sign)
+    return sign[..., None, :]
+
+
+def trace3(a: ArrayLike) -> FloatArray:
+    """Traces :math:`a_{00} + a_{11} + a_{22}` of 3×3 matrices ``(..., 3, 3)`` (the sum
+    ``numpy.trace`` computes, without its overhead)."""
+    m = np.asarray(a, dtype=float)
+    return np.asarray(m[..., 0, 0] + m[..., 1, 1] + m[..., 2, 2])
+
+
+def det3(a: ArrayLike) -> FloatArray:
+    r"""Determinants of 3×3 matrices ``(..., 3, 3)`` by cofactor expansion along the first row:
+
+    .. math:: \det A = a_{00}(a_{11}a_{22} - a_{12}a_{21}) - a_{01}(a_{10}a_{22} - a_{12}a_{20})
+              + a_{02}(a_{10}a_{21} - a_{11}a_{20})
+
+    (an order of magnitude cheaper than ``numpy.linalg.det``'s LU per matrix on many 3×3).
+    """
+    m = np.asarray(a, dtype=float)
+    x, y, z = m[..., 0, :], m[..., 1, :], m[..., 2, :]
+    return np.asarray(
+        x[..., 0] * (y[..., 1] * z[..., 2] - y[..., 2] * z[..., 1])
+        - x[..., 1] * (y[..., 0] * z[..., 2] - y[..., 2] * z[..., 0])
+        + x[..., 2] * (y[..., 0] * z[..., 1] - y[..., 1] * z[..., 0])
     )
-    axes = axes * sign[..., None, :]
-    return moments, axes
 
 
 def principal_axis_offset_rad(axes: ArrayLike) -> FloatArray:

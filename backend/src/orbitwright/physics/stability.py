@@ -350,7 +350,8 @@ def assess(inertia_kg_m2: ArrayLike, rate_rad_s: float) -> Assessment:
     if not np.all(new_run):
         inverse = np.cumsum(new_run) - 1
         a = _assess_unique(j[new_run], rate_rad_s)
-        return Assessment(**{f: getattr(a, f)[inverse] for f in Assessment.__dataclass_fields__})
+        return Assessment(**{f: np.take(getattr(a, f), inverse, axis=0)
+                             for f in Assessment.__dataclass_fields__})
     return _assess_unique(j, rate_rad_s)
 
 
