@@ -2,7 +2,7 @@
 // here. Every call either returns the parsed answer or throws an ApiError that keeps the status
 // and the located 422 details; with a token on the server, every call carries it (below).
 import type {
-  Analysis, Plan, PresetInfo, SimulationJob, SimulationOptions, StabilityMap, StoredPlan,
+  Analysis, Plan, PresetInfo, SimulationCheck, SimulationJob, SimulationOptions, StabilityMap, StoredPlan,
   StoredPlanInfo, ViewerInfo, ViewOut,
 } from "./types";
 
@@ -224,6 +224,9 @@ export const api = {
   // simulation jobs
   submitSimulation: (plan: Plan, options: SimulationOptions) =>
     request<SimulationJob>("POST", "/api/v1/simulations", { plan, options }),
+  /** Validate a simulation request without running it (200, or the 422 a run would get). */
+  checkSimulation: (plan: Plan, options: Partial<SimulationOptions>, signal?: AbortSignal) =>
+    request<SimulationCheck>("POST", "/api/v1/simulations/check", { plan, options }, signal),
   simulation: (id: string) => request<SimulationJob>("GET", `/api/v1/simulations/${id}`),
   cancelSimulation: (id: string) => request<SimulationJob>("DELETE", `/api/v1/simulations/${id}`),
   simulationCsvUrl: (id: string) => `/api/v1/simulations/${encodeURIComponent(id)}/result.csv`,

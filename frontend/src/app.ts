@@ -1,15 +1,18 @@
 // The dashboard's state: the plan being edited (with undo), its latest analysis, the selected
 // step and instant, and where the plan came from. Views subscribe to changes; only this module
 // talks to the analysis endpoint, so every edit re-analyses exactly once (older requests are
-// aborted).
-import { ApiError, api } from "./api";
+// aborted). A plan with a joint is also checked against the dynamic model (POST
+// /api/v1/simulations/check, debounced): its refusals are shown at their fields like the
+// analysis's, once the analysis itself has none.
+import { ApiError, api, type ErrorDetail } from "./api";
 import { fieldErrors, type FieldErrors } from "./errors";
 import { History } from "./history";
+import { hasJoints } from "./planops";
 import { stepEndSample } from "./trajectory";
 import type { Analysis, Plan } from "./types";
 import { formatUrl, type Tab, type UrlState } from "./url";
 
-export type Change = "plan" | "structure" | "analysis" | "selection" | "source" | "tab" | "busy";
+export type Change = "plan" | "structure" | "analysis" | "check" | "selection" | "source" | "tab" | "busy";
 type Listener = (what: Change) => void;
 
 export interface Source {
@@ -20,13 +23,24 @@ export interface Source {
   savedPlan: Plan | null; // the plan as last saved/opened (for "unsaved changes")
 }
 
+/** Wait after an edit before the dynamic check (a run of edits sends one request). */
+export const CHECK_DEBOUNCE_MS = 250;
+
+/** The located errors of the dynamic check, each message saying where it comes from. */
+export function dynamicErrors(details: ErrorDetail[]): FieldErrors {
+  return fieldErrors(details.map((d) => ({ ...d, msg: `dynamic model: ${d.msg}` })));
+}
+
 export interface RoundTrip { seq: number; ms: number; edit_at: number }
 
 export class App {
   readonly history: History<Plan>;
   analysis: Analysis | null = null;
   analysedPlan: Plan | null = null;
-  errors: FieldErrors | null = null;
+  /** The analysis's located errors (422 of POST /analyze). */
+  analysisErrors: FieldErrors | null = null;
+  /** The dynamic model's (422 of POST /simulations/check; plans with a joint only). */
+  checkErrors: FieldErrors | null = null;
   requestError: string | null = null;
   busy = false;
   selectedStep: number | null = null;
@@ -39,6 +53,9 @@ export class App {
   private inflight: AbortController | null = null;
   private seq = 0;
   private editAt = 0;
+  private checkInflight: AbortController | null = null;
+  private checkTimer: ReturnType<typeof setTimeout> | null = null;
+  private checkSeq = 0;
 
   constructor(initial: Plan) {
     this.history = new History(initial);
@@ -46,6 +63,16 @@ export class App {
 
   get plan(): Plan {
     return this.history.value;
+  }
+
+  /** The errors shown at the fields: the analysis's, else the dynamic model's. */
+  get errors(): FieldErrors | null {
+    return this.analysisErrors ?? this.checkErrors;
+  }
+
+  /** Whether the errors shown are the dynamic model's only (the analysis took the plan). */
+  get errorsAreDynamic(): boolean {
+    return this.analysisErrors === null && this.checkErrors !== null;
   }
 
   on(fn: Listener): void {
@@ -96,6 +123,47 @@ export class App {
     this.emit(what);
     this.writeUrl();
     void this.analyse();
+    this.scheduleCheck();
+  }
+
+  /** Check the plan against the dynamic model a moment after the last edit (plans with a
+   * joint only; without one, its errors go at once). */
+  private scheduleCheck(): void {
+    if (this.checkTimer !== null) clearTimeout(this.checkTimer);
+    this.checkTimer = null;
+    this.checkInflight?.abort();
+    this.checkInflight = null;
+    const seq = ++this.checkSeq;
+    if (!hasJoints(this.plan)) {
+      if (this.checkErrors !== null) {
+        this.checkErrors = null;
+        this.emit("check");
+      }
+      return;
+    }
+    this.checkTimer = setTimeout(() => {
+      this.checkTimer = null;
+      void this.check(seq);
+    }, CHECK_DEBOUNCE_MS);
+  }
+
+  private async check(seq: number): Promise<void> {
+    const ctrl = new AbortController();
+    this.checkInflight = ctrl;
+    let errors: FieldErrors | null = null;
+    try {
+      await api.checkSimulation(this.plan, { model: "dynamic" }, ctrl.signal);
+    } catch (e) {
+      if (seq !== this.checkSeq || (e instanceof DOMException && e.name === "AbortError")) return;
+      // a 422 is shown at its fields; any other failure is not the plan's (the analysis says
+      // when the server cannot be reached)
+      if (e instanceof ApiError && e.status === 422) errors = dynamicErrors(e.details);
+    }
+    if (seq !== this.checkSeq) return;
+    this.checkInflight = null;
+    this.checkErrors = errors;
+    this.emit("check");
+    document.body.dataset.checkSeq = String(seq);
   }
 
   /** Analyse the current plan; stale answers are dropped. */
@@ -113,13 +181,13 @@ export class App {
       if (seq !== this.seq) return;
       this.analysis = a;
       this.analysedPlan = plan;
-      this.errors = null;
+      this.analysisErrors = null;
       this.requestError = null;
       this.clampSelection();
     } catch (e) {
       if (seq !== this.seq || (e instanceof DOMException && e.name === "AbortError")) return;
       if (e instanceof ApiError && e.status === 422) {
-        this.errors = fieldErrors(e.details);
+        this.analysisErrors = fieldErrors(e.details);
         this.requestError = null;
       } else {
         this.requestError = e instanceof Error ? e.message : String(e);

@@ -138,6 +138,46 @@ export function jointParents(plan: Plan, base: string): string[] {
   return out;
 }
 
+/** Whether the plan has a joint (on a component at t = 0 or on one an add action adds): then
+ * the dynamic model applies, and the editor checks the plan against it as well. */
+export function hasJoints(plan: Plan): boolean {
+  if (plan.components.some((c) => c.joint)) return true;
+  return plan.steps.some((st) => st.actions.some((a) => a.kind === "add" && Boolean(a.component.joint)));
+}
+
+/** The editor path of a component's id field ("components.2.id",
+ * "steps.1.actions.0.component.id"), without the ".id"; null for any other path. */
+export function componentBaseOfId(path: string): string | null {
+  const m = /^(components\.\d+|steps\.\d+\.actions\.\d+\.component)\.id$/.exec(path);
+  return m ? m[1] : null;
+}
+
+/** Rename the component whose id field is at `idPath` (see componentBaseOfId) to `id`, and
+ * every joint that names the old id as its parent (components and add actions) with it: one
+ * edit, one undo step. "base" (the base body) is never renamed in a parent, and the parents
+ * stay as they are while another component of the plan still carries the old id (a part
+ * removed and added again). Any other path is a plain setIn. */
+export function renameComponent(plan: Plan, idPath: string, id: string): Plan {
+  const base = componentBaseOfId(idPath);
+  const old = base === null ? undefined : getIn(plan, idPath);
+  let next = setIn(plan, idPath, id);
+  if (base === null || typeof old !== "string" || old === id || old === "base") return next;
+  if (componentIds(next).includes(old)) return next;
+  const follow = (c: Component): Component =>
+    (c.joint && c.joint.parent === old ? { ...c, joint: { ...c.joint, parent: id } } : c);
+  if (next.components.some((c) => c.joint?.parent === old)) {
+    next = { ...next, components: next.components.map(follow) };
+  }
+  next.steps.forEach((st, k) => {
+    st.actions.forEach((a, j) => {
+      if (a.kind === "add" && a.component.joint?.parent === old) {
+        next = setIn(next, ["steps", k, "actions", j, "component"], follow(a.component));
+      }
+    });
+  });
+  return next;
+}
+
 /** A new action of `kind`, filled in from the plan where it can be (the first component). */
 export function defaultAction(kind: ActionKind, plan: Plan): Action {
   const ids = componentIds(plan);

@@ -192,6 +192,21 @@ export interface SimulationJob {
 }
 export type SimulationModel = "rigid" | "kinematic" | "dynamic";
 export type SimulationKernel = "mujoco" | "kane";
+/** POST /api/v1/simulations/check: what a run of an accepted request would be. */
+export interface SimulationCheck {
+  ok: true;
+  model: string;
+  t_end_s: number;
+  sample_s: number;
+  samples: number;
+  orbit_period_s: number;
+  components: number;
+  bodies: number;
+  rate_steps: number;
+  /** dynamic model only (null otherwise) */
+  joint_steps: number | null;
+}
+
 export interface SimulationOptions {
   model: SimulationModel;
   torques: string[];

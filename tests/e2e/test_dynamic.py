@@ -6,7 +6,7 @@ import json
 from pathlib import Path
 from typing import Any
 
-from playwright.sync_api import Page, expect
+from playwright.sync_api import Page, Request, expect
 
 from tests.e2e.conftest import artifact, open_dashboard, wait_for_new_analysis
 
@@ -94,3 +94,36 @@ def test_a_joint_is_edited_and_simulated_with_the_dynamic_model(
     pitch = page.evaluate("document.getElementById('sim-plot-joints').data[1].y")
     assert max(abs(v) for v in pitch) > 1e-3
     page.locator("#panel-simulation").screenshot(path=artifact("e2e-dynamic.png"))
+
+
+def test_a_dynamic_refusal_is_shown_at_its_field_in_the_editor(
+        page: Page, dashboard: str, tmp_path: Path) -> None:
+    """The editor checks a plan with a joint against the dynamic model as it is edited: a
+    pivot moved onto the point mass (its hinge y then moves no mass) is refused at the
+    hinge's stiffness, and the map stays up to date."""
+    open_dashboard(page, dashboard)
+    _import(page, _jointed_plan(), tmp_path)
+    page.click("#components > summary")
+    anchor_z = page.locator("#f-components_1_joint_anchor_m_2")
+
+    def edited(r: Request) -> bool:  # (the import was checked too)
+        return (r.method == "POST" and r.url.endswith("/api/v1/simulations/check")
+                and r.post_data_json["plan"]["components"][1]["joint"]["anchor_m"][2] == 20)
+
+    with page.expect_request(edited) as sent:
+        anchor_z.fill("20")
+        anchor_z.press("Tab")
+    assert sent.value.post_data_json["options"] == {"model": "dynamic"}
+    err = page.locator("#f-components_1_joint_stiffness_rotation_n_m_rad-err")
+    expect(err).to_contain_text("dynamic model:", timeout=10_000)
+    expect(err).to_contain_text("lock it")
+    expect(page.locator("#f-components_1_joint_stiffness_rotation_n_m_rad_1")).to_have_attribute(
+        "aria-invalid", "true")
+    summary = page.locator("#error-summary")
+    expect(summary).to_contain_text("for the dynamic model")
+    expect(summary).to_contain_text("component 1 › joint › stiffness")
+    # the pivot back where it was: the refusal goes
+    anchor_z.fill("5")
+    anchor_z.press("Tab")
+    expect(err).to_have_text("", timeout=10_000)
+    expect(summary).to_be_hidden()

@@ -5,7 +5,9 @@
 // actions are added, duplicated, deleted and reordered with buttons (keyboard) or by dragging
 // their handle. A component (at t = 0 or in an add action) can get a joint — parent, pivot,
 // axis, springs and dampers of its slide and three hinges — for the dynamic model; a spring
-// constant is a number or locked (null: the coordinate is rigid).
+// constant is a number or locked (null: the coordinate is rigid). Renaming a component renames
+// the joints that hang on it too (one undo step); a plan with a joint is also checked against
+// the dynamic model, whose refusals are shown at their fields like the analysis's.
 import type { App } from "../app";
 import { describePath, nearestShown } from "../errors";
 import {
@@ -18,7 +20,8 @@ import { duration, num, percent } from "../format";
 import {
   UNLOCKED_STIFFNESS, addAction, addComponent, addStep, componentIds, defaultJoint, deleteAction,
   deleteComponent, deleteStep, duplicateAction, duplicateComponent, duplicateStep, getIn,
-  jointParents, moveAction, moveComponent, moveStep, remapIndex, setIn, transferAction,
+  jointParents, moveAction, moveComponent, moveStep, remapIndex, renameComponent, setIn,
+  transferAction,
 } from "../planops";
 import { timeline } from "../status";
 import type { Action, ActionKind, Component, Plan, Shape, Status } from "../types";
@@ -40,6 +43,7 @@ export class Editor {
       if (what === "structure" || what === "source") this.render();
       if (what === "plan") this.refreshHeads();
       if (what === "analysis") this.showAnalysis();
+      if (what === "check") this.showErrors();
       if (what === "selection") this.showSelection(true);
     });
     this.render();
@@ -364,7 +368,11 @@ export class Editor {
         input.addEventListener("change", () => {
           const v = (input as HTMLInputElement).value;
           if (d.optional && v === "") this.setField(path, undefined);
-          else this.setField(path, v);
+          else if (d.key === "id") {
+            // a component's id: the joints that name it as parent follow (same undo step)
+            this.localErrors.delete(path);
+            this.commit(renameComponent(this.app.plan, path, v));
+          } else this.setField(path, v);
         });
         control = input;
         break;
@@ -492,6 +500,13 @@ export class Editor {
       const el = this.root.querySelector(`li[data-kind="component"][data-index="${i}"] .item-head strong`);
       if (el && el.textContent !== c.id) el.textContent = c.id;
     });
+    // a rename moves the joints that hung on the old id: their parent selects follow
+    this.root.querySelectorAll<HTMLSelectElement>("select[data-path$='.joint.parent']").forEach((sel) => {
+      const cur = getIn(plan, sel.dataset.path ?? "");
+      if (typeof cur !== "string" || sel.value === cur) return;
+      if (![...sel.options].some((o) => o.value === cur)) sel.append(h("option", { value: cur }, cur));
+      sel.value = cur;
+    });
   }
 
   // -- analysis feedback --------------------------------------------------------------------
@@ -558,7 +573,10 @@ export class Editor {
     if (summary) {
       clear(summary);
       summary.hidden = items.length === 0;
-      if (items.length) summary.append(h("strong", {}, `${items.length} problem${items.length > 1 ? "s" : ""} in the plan — the map and verdicts show the last valid plan`), h("ul", {}, ...items));
+      const what = this.app.errorsAreDynamic
+        ? "for the dynamic model — the map and verdicts are up to date"
+        : "in the plan — the map and verdicts show the last valid plan";
+      if (items.length) summary.append(h("strong", {}, `${items.length} problem${items.length > 1 ? "s" : ""} ${what}`), h("ul", {}, ...items));
     }
   }
 

@@ -201,3 +201,86 @@ def test_a_rod_on_a_joint_extends_in_the_dynamic_model(client: TestClient) -> No
         assert i_yy[-1] - i_yy[0] > 30.0 * (20.0**2 - 2.0**2) / 12.0
         j = cols["jacobi_kg_m2_s2"]
         assert j[3] is None and j[-1] is not None  # moving until 180 s, then defined
+
+
+# -- POST /api/v1/simulations/check: the same validation, no run -----------------------------
+
+
+def _check(client: TestClient, doc: dict[str, Any], query: str = "", **options: Any) -> Any:
+    return client.post(f"/api/v1/simulations/check{query}",
+                       json={"plan": doc, "options": {"model": "dynamic", **options}})
+
+
+def test_check_accepts_a_good_dynamic_plan_without_running_it(
+        client: TestClient, monkeypatch: Any) -> None:
+    from orbitwright import simulation
+
+    def _no_run(*_: Any, **__: Any) -> None:
+        raise AssertionError("the check must not run the simulation")
+
+    monkeypatch.setattr(simulation, "run", _no_run)
+    r = _check(client, plan(), t_end_s=600.0, sample_s=20.0)
+    assert r.status_code == 200, r.text
+    doc = r.json()
+    assert doc["ok"] is True and doc["model"] == "dynamic"
+    assert doc["t_end_s"] == 600.0 and doc["sample_s"] == 20.0 and doc["samples"] == 32
+    assert doc["bodies"] == 3 and doc["components"] == 3
+    assert doc["joint_steps"] >= 1 and doc["rate_steps"] >= 1
+    assert abs(doc["orbit_period_s"] - PERIOD_S) < 1e-6
+    # the defaults are filled in: end of the plan (300 s of moves) plus two orbits
+    d = _check(client, plan()).json()
+    assert abs(d["t_end_s"] - (300.0 + 2 * PERIOD_S)) < 1e-6
+    k = client.post("/api/v1/simulations/check", json={
+        "plan": plan(), "options": {"model": "kinematic", "t_end_s": 60.0}})
+    assert k.status_code == 200 and k.json()["joint_steps"] is None
+    assert k.json()["bodies"] == 1
+
+
+def test_check_refuses_as_simulate_does_naming_the_field(client: TestClient) -> None:
+    doc = plan()
+    doc["components"][1]["joint"]["parent"] = "nowhere"
+    r = _check(client, doc)
+    assert r.status_code == 422
+    d = r.json()["detail"][0]
+    assert d["loc"] == ["body", "plan", "components", 1, "joint", "parent"]
+    assert d == _post(client, doc).json()["detail"][0]
+    doc = plan()  # a point mass at its pivot: the hinges move no mass
+    doc["components"][1] = {"id": "arm1", "shape": "point", "mass_kg": 1.0,
+                            "position_m": [0, 0, 6.0], "joint": doc["components"][1]["joint"]}
+    doc["steps"] = []
+    d = _check(client, doc).json()["detail"][0]
+    assert d["loc"][:5] == ["body", "plan", "components", 1, "joint"] and "lock it" in d["msg"]
+    doc = plan()  # a move off the joint axis
+    doc["steps"][0]["actions"][0]["path_m"] = [[0, 0, 6.5], [1, 0, 6.5]]
+    d = _check(client, doc).json()["detail"][0]
+    assert d["loc"] == ["body", "plan", "steps", 0, "actions", 0, "path_m", 1]
+    doc = plan()  # a plain schema error is located too
+    doc["components"][1]["mass_kg"] = -1.0
+    r = _check(client, doc)
+    assert r.status_code == 422
+    assert r.json()["detail"][0]["loc"][:5] == ["body", "plan", "components", 1, "box"]
+
+
+def test_check_validates_the_options_and_the_limits(client: TestClient) -> None:
+    r = _check(client, plan(), kernel="ode45")
+    assert r.status_code == 422 and r.json()["detail"][0]["loc"] == ["body", "options", "kernel"]
+    r = _check(client, plan(), torques=["drag"])
+    d = r.json()["detail"][0]
+    assert r.status_code == 422 and d["loc"] == ["body", "options", "torques"]
+    r = _check(client, plan(), t_end_s=-1.0)
+    assert r.status_code == 422 and r.json()["detail"][0]["loc"][:3] == ["body", "options",
+                                                                        "t_end_s"]
+    doc = plan()
+    for c in doc["components"]:
+        c.pop("joint", None)
+    doc["steps"] = []
+    d = _check(client, doc).json()["detail"][0]
+    assert d["loc"] == ["body", "options", "model"]
+    # past the synchronous budget but within a job's limits: accepted unless asked for the
+    # synchronous budget
+    r = _check(client, plan(), t_end_s=30 * PERIOD_S, sample_s=PERIOD_S)
+    assert r.status_code == 200, r.text
+    r = _check(client, plan(), "?synchronous=true", t_end_s=30 * PERIOD_S, sample_s=PERIOD_S)
+    d = r.json()["detail"][0]
+    assert r.status_code == 422 and d["loc"] == ["body", "options", "t_end_s"]
+    assert "synchronous budget" in d["msg"]

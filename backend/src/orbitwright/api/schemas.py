@@ -331,6 +331,23 @@ class SimulationDocument(BaseModel):
     result: SimulationColumns
 
 
+class SimulationCheck(BaseModel):
+    """A simulation request that POST /api/v1/simulate would accept (a refusal is a 422)."""
+
+    ok: Literal[True] = True
+    model: str
+    t_end_s: float = Field(description="End time, s (the default filled in).")
+    sample_s: float = Field(description="Output spacing, s (the default filled in).")
+    samples: int = Field(description="Output samples of the run.")
+    orbit_period_s: float
+    components: int = Field(description="Most components present at once.")
+    bodies: int = Field(description="Dynamic model: most bodies at once (1 otherwise).")
+    rate_steps: int = Field(description="Integration steps the initial tumble implies.")
+    joint_steps: int | None = Field(
+        None, description="Dynamic model: integration steps the joint stiffness implies over "
+        "the run; null for the other models.")
+
+
 class SimulationJob(BaseModel):
     id: str
     status: Literal["queued", "running", "done", "failed", "cancelled"]

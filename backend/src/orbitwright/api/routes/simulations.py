@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from typing import Annotated, Any
 
 import orjson
@@ -13,11 +14,13 @@ from orbitwright import simulation
 from orbitwright.api.errors import PlanError, sequence_error
 from orbitwright.api.schemas import (
     SimulateRequest,
+    SimulationCheck,
     SimulationDocument,
     SimulationJob,
 )
 from orbitwright.jobs import Job, JobManager, QueueFull
 from orbitwright.physics.construction import SequenceError
+from orbitwright.plan import convert
 
 router = APIRouter(prefix="/api/v1", tags=["simulation"])
 
@@ -97,6 +100,29 @@ def submit(req: SimulateRequest, request: Request) -> Response:
     body = _job_out(job) | {"result": None}
     return JSONResponse(status_code=202, content=body,
                         headers={"Location": f"/api/v1/simulations/{job.id}"})
+
+
+@router.post("/simulations/check", response_model=SimulationCheck)
+def check(
+    req: SimulateRequest,
+    synchronous: Annotated[bool, Query(
+        description="also hold the request to the synchronous budget of POST /simulate "
+        "(false: only to the limits of a job)")] = False,
+) -> SimulationCheck:
+    """Validate a simulation request as POST /simulate and POST /simulations do — the plan,
+    the options, the model's own refusals (for the dynamic model: joints, parents, supported
+    motions) and the limits — without running it: 200 with what the run would be, or the
+    same located 422."""
+    p = _prepare(req, synchronous=synchronous)
+    ratio = p.t_end_s / p.sample_s
+    samples = math.floor(ratio) + 2 if math.isfinite(ratio) and ratio < 1e15 else 10**15
+    joint_steps = (convert.multibody_sequence(p.plan).implied_steps(p.t_end_s)
+                   if p.model == "dynamic" else None)
+    return SimulationCheck(
+        model=p.model, t_end_s=p.t_end_s, sample_s=p.sample_s, samples=samples,
+        orbit_period_s=p.period_s, components=p.components, bodies=p.bodies,
+        rate_steps=simulation.rate_steps(p.plan, p.t_end_s, p.orbit_rate_rad_s),
+        joint_steps=joint_steps)
 
 
 @router.get("/simulations/{job_id}", response_model=SimulationJob)
