@@ -117,7 +117,7 @@ from __future__ import annotations
 
 import itertools
 import math
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any, Final, Literal
 
@@ -628,7 +628,7 @@ def _outputs(piece: _Piece, seq: ConstructionSequence | None, t: FloatArray, y: 
         conf = seq.evaluate(piece.step_index, tau)
         inertia, h, cg = conf.inertia_kg_m2, conf.relative_momentum_kg_m2_s, conf.cg_m
         cgv, mass = conf.cg_velocity_m_s, conf.mass_kg
-    w = np.linalg.solve(inertia, (hb - h)[..., None])[..., 0]
+    w = np.asarray(np.linalg.solve(inertia, (hb - h)[..., None])[..., 0], dtype=np.float64)
     wr = relative_rate_rad_s(c, w, omega)
     torques = {mo.name: np.zeros((m, 3)) for mo in models}
     potentials = [mo for mo in models if isinstance(mo, ConservativeTorqueModel)]
@@ -647,29 +647,42 @@ def _outputs(piece: _Piece, seq: ConstructionSequence | None, t: FloatArray, y: 
         n = c[:, :, 1]
         jac = (0.5 * np.einsum("ni,nij,nj->n", wr, inertia, wr)
                - 0.5 * omega**2 * np.einsum("ni,nij,nj->n", n, inertia, n) + potential)
-    c_li = lvlh_to_inertial_dcm(t, omega)
-    h_lvlh = np.einsum("nji,nj->ni", c, hb)
-    h_inertial = np.einsum("nji,nj->ni", c_li, h_lvlh)
+    return segment_columns(t, piece.step_index, omega, q, c, wr, w, mass, inertia, h, hb, jac,
+                           cg, cgv, torques)
+
+
+def segment_columns(t: FloatArray, step_index: int, omega: float, q: FloatArray, c: FloatArray,
+                    rates_rel: FloatArray, rates_inertial: FloatArray, mass: FloatArray,
+                    inertia: FloatArray, h_rel: FloatArray, h_body: FloatArray,
+                    jacobi: FloatArray, cg: FloatArray, cg_velocity: FloatArray,
+                    torques: Mapping[str, FloatArray]) -> dict[str, FloatArray]:
+    """The sampled columns of one segment as every engine outputs them (``m`` samples, SI):
+    the attitude ``q``, ``c`` (:math:`C_{BL}`) and rates as given, the total angular momentum
+    ``h_body`` also in inertial axes, the principal-axis offset of ``inertia``, the largest
+    angle between a body axis and its LVLH axis, and the base's offset ``-cg`` from the system
+    CG (paper eq. (18))."""
+    h_inertial = np.einsum("nji,nj->ni", lvlh_to_inertial_dcm(t, omega),
+                           np.einsum("nji,nj->ni", c, h_body))
     _, axes = principal_axes(inertia)
     diag = np.clip(np.min(np.diagonal(c, axis1=1, axis2=2), axis=1), -1.0, 1.0)
     out = {
         "t_s": t,
-        "step_index": np.full(m, piece.step_index, dtype=np.int64),
+        "step_index": np.full(t.shape[0], step_index, dtype=np.int64),
         "quaternion_bl": q,
         "angles_rad": euler321_from_dcm(c),
-        "rates_rel_rad_s": wr,
-        "rates_inertial_rad_s": w,
+        "rates_rel_rad_s": rates_rel,
+        "rates_inertial_rad_s": rates_inertial,
         "axis_deviation_rad": np.arccos(diag),
         "mass_kg": mass,
         "inertia_kg_m2": inertia,
         "principal_axis_offset_rad": principal_axis_offset_rad(axes),
-        "relative_momentum_kg_m2_s": h,
-        "total_momentum_body_kg_m2_s": hb,
+        "relative_momentum_kg_m2_s": h_rel,
+        "total_momentum_body_kg_m2_s": h_body,
         "total_momentum_inertial_kg_m2_s": h_inertial,
-        "total_momentum_magnitude_kg_m2_s": np.linalg.norm(hb, axis=1),
-        "jacobi_kg_m2_s2": jac,
+        "total_momentum_magnitude_kg_m2_s": np.linalg.norm(h_body, axis=1),
+        "jacobi_kg_m2_s2": jacobi,
         "base_offset_m": -cg,
-        "base_velocity_m_s": -cgv,
+        "base_velocity_m_s": -cg_velocity,
     }
     for name, v in torques.items():
         out["torque:" + name] = v

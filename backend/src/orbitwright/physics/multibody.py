@@ -223,24 +223,20 @@ from orbitwright.physics.construction import SequenceError
 from orbitwright.physics.dynamics import (
     SimulationCancelled,
     common_columns,
-    lvlh_to_inertial_dcm,
+    segment_columns,
 )
 from orbitwright.physics.mass_properties import (
     Body,
     Rod,
     composite,
-    principal_axes,
-    principal_axis_offset_rad,
 )
 from orbitwright.physics.mujoco_kernel import MujocoKernel
 from orbitwright.physics.rotations import (
     dcm_from_euler321,
     dcm_from_quaternion,
-    euler321_from_dcm,
     quaternion_from_dcm,
 )
 from orbitwright.physics.torques import (
-    ConservativeTorqueModel,
     GravityGradient,
     TorqueContext,
     TorqueModel,
@@ -1831,8 +1827,6 @@ def _outputs(sg: _Segment, t: FloatArray, ys: FloatArray
     h_rel = hb - np.einsum("kij,kj->ki", inertia, w0)
     nadir = c[:, :, 2]
     torques: dict[str, FloatArray] = {}
-    potential = np.zeros(m)
-    conservative = not seg.moving
     for mo in sg.models:
         if isinstance(mo, GravityGradient):
             torques[mo.name] = 3.0 * omega**2 * _cross(nadir,
@@ -1844,16 +1838,9 @@ def _outputs(sg: _Segment, t: FloatArray, ys: FloatArray
                                 seg.step_index, float(t[k] - seg.step_start_s))
             out[k] = mo.torque(float(t[k]), c[k], w0[k], ctx)
         torques[mo.name] = out
-        conservative = False if not isinstance(mo, ConservativeTorqueModel) else conservative
-        if isinstance(mo, ConservativeTorqueModel):
-            for k in range(m):
-                ctx = TorqueContext(omega, omega * float(t[k]), inertia[k], tr.total_mass,
-                                    cg[k], seg.step_index, float(t[k] - seg.step_start_s))
-                potential[k] += mo.potential(c[k], ctx)
-    # a conservative model other than gravity gradient acts on the base only as a torque, and
-    # its potential is defined for the composite: the Jacobi integral is then left undefined
-    if any(not isinstance(mo, GravityGradient) for mo in sg.models):
-        conservative = False
+    # any model other than gravity gradient acts on the base only as a torque (a conservative
+    # one's potential is defined for the composite): the Jacobi integral is then left undefined
+    conservative = not seg.moving and all(isinstance(mo, GravityGradient) for mo in sg.models)
     jac = np.full(m, np.nan)
     if conservative:
         ur = np.concatenate([wr, sg.kinematic_rates(ys[:, 7 + nd:])], axis=1)
@@ -1868,32 +1855,8 @@ def _outputs(sg: _Segment, t: FloatArray, ys: FloatArray
             jac += 0.5 * omega**2 * (3.0 * np.einsum("ki,kij,kj->k", nadir, inertia, nadir)
                                      - np.trace(inertia, axis1=1, axis2=2)
                                      + float(np.trace(i_ref)))
-    c_li = lvlh_to_inertial_dcm(t, omega)
-    h_lvlh = np.einsum("kji,kj->ki", c, hb)
-    h_inertial = np.einsum("kji,kj->ki", c_li, h_lvlh)
-    _, axes = principal_axes(inertia)
-    diag = np.clip(np.min(np.diagonal(c, axis1=1, axis2=2), axis=1), -1.0, 1.0)
-    out_cols: dict[str, FloatArray] = {
-        "t_s": t,
-        "step_index": np.full(m, seg.step_index, dtype=np.int64),
-        "quaternion_bl": q,
-        "angles_rad": euler321_from_dcm(c),
-        "rates_rel_rad_s": wr,
-        "rates_inertial_rad_s": w0,
-        "axis_deviation_rad": np.arccos(diag),
-        "mass_kg": np.full(m, tr.total_mass),
-        "inertia_kg_m2": inertia,
-        "principal_axis_offset_rad": principal_axis_offset_rad(axes),
-        "relative_momentum_kg_m2_s": h_rel,
-        "total_momentum_body_kg_m2_s": hb,
-        "total_momentum_inertial_kg_m2_s": h_inertial,
-        "total_momentum_magnitude_kg_m2_s": np.linalg.norm(hb, axis=1),
-        "jacobi_kg_m2_s2": jac,
-        "base_offset_m": -cg,
-        "base_velocity_m_s": -cgv,
-    }
-    for name, v in torques.items():
-        out_cols["torque:" + name] = v
+    out_cols = segment_columns(t, seg.step_index, omega, q, c, wr, w0, np.full(m, tr.total_mass),
+                               inertia, h_rel, hb, jac, cg, cgv, torques)
     jc: dict[str, dict[str, FloatArray]] = {"translation": {}, "translation_deflection": {},
                                             "rotation": {}, "deflection": {}}
     for i, key in enumerate(tr.ids, start=1):
