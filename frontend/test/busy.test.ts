@@ -1,7 +1,7 @@
 // A busy server in api.ts: a 503 with Retry-After is sent again after the stated delay (a few
 // times) before it is an error; a 429 on submit says that the queue is full and when to retry.
 import { afterEach, beforeEach, describe, expect, it, vi } from "vitest";
-import { ApiError, BUSY_MAX_WAIT_S, BUSY_RETRIES, api, request, retryAfterSeconds } from "../src/api";
+import { ApiError, BUSY_BUDGET_S, BUSY_MAX_WAIT_S, api, busyDelayS, request, retryAfterSeconds } from "../src/api";
 import type { Plan } from "../src/api/types";
 
 interface Sent { at: number; method: string; path: string; body: string | null }
@@ -59,12 +59,19 @@ describe("a 503 with Retry-After", () => {
     expect(new Set(sent.map((s) => s.body))).toEqual(new Set([JSON.stringify({ plan })]));
   });
 
-  it(`is an error after ${BUSY_RETRIES} retries`, async () => {
+  it("waits at least the stated delay, doubling from 1 s, never more than the cap", () => {
+    expect([0, 1, 2, 3, 4, 5, 6].map((k) => busyDelayS(k, 1))).toEqual([1, 2, 4, 8, 16, 30, 30]);
+    expect(busyDelayS(0, 7)).toBe(7);
+    expect(busyDelayS(3, 7)).toBe(8);
+  });
+
+  it(`is an error once the waits would pass ${BUSY_BUDGET_S} s`, async () => {
     const sent = server([busy("1")]);
     const call = api.presets().catch((e: unknown) => e);
-    await vi.advanceTimersByTimeAsync(BUSY_RETRIES * 1000);
+    await vi.advanceTimersByTimeAsync(BUSY_BUDGET_S * 1000);
     const err = await call;
-    expect(sent).toHaveLength(1 + BUSY_RETRIES);
+    // 1 + 2 + 4 + 8 + 16 + 30 + 30 = 91 s waited; one more 30 s wait would pass 120 s
+    expect(sent.map((s) => (s.at - sent[0].at) / 1000)).toEqual([0, 1, 3, 7, 15, 31, 61, 91]);
     expect(err).toBeInstanceOf(ApiError);
     expect((err as ApiError).status).toBe(503);
     expect((err as ApiError).message).toBe("the server is busy");

@@ -21,9 +21,13 @@ def test_environment_panel_disturbance_table_and_simulation(page: Page, dashboar
     page.locator("#env-epoch").dispatch_event("change")
     page.select_option("#env-eclipse", "cylindrical")
     page.select_option("#env-atmosphere", "none")
-    page.click("#dist-run")
+    # the table's answer is the event waited for (503s while the page's own analyses hold
+    # every heavy slot are retried by the client); its bound only catches a hang
+    with page.expect_response(lambda r: r.url.endswith("/api/v1/disturbances")
+                              and r.status == 200, timeout=300_000):
+        page.click("#dist-run")
     rows = page.locator("#dist-table tbody tr")
-    expect(rows.first).to_be_visible(timeout=60_000)
+    expect(rows.first).to_be_visible()
     assert rows.count() >= 2
     expect(page.locator("#dist-control")).to_contain_text("ontrol required")
     expect(page.locator("#dist-resonance")).to_be_visible()

@@ -59,10 +59,19 @@ function failure(res: Response, parsed: unknown): ApiError {
   return new ApiError(res.status, parsed, message, after);
 }
 
-/** A 503 with Retry-After (a busy server) is sent again after the stated delay, this many
- * times, before it is shown as an error; delays above BUSY_MAX_WAIT_S are not waited for. */
-export const BUSY_RETRIES = 3;
+/** A 503 with Retry-After (a busy server: every heavy request slot taken, often by this very
+ * page's own analyses) is sent again after a delay, for as long as the waits add up to at most
+ * BUSY_BUDGET_S before it is shown as an error; a Retry-After above BUSY_MAX_WAIT_S is not
+ * waited for. The k-th wait (k = 0, 1, …) is busyDelayS(k, Retry-After): the server's delay,
+ * doubled from 1 s so that a loaded server is not asked every second. */
+export const BUSY_BUDGET_S = 120;
 export const BUSY_MAX_WAIT_S = 30;
+
+/** The k-th wait before a 503 is sent again, s: at least the server's Retry-After, at least
+ * 2^k s, at most BUSY_MAX_WAIT_S. */
+export function busyDelayS(k: number, afterS: number): number {
+  return Math.min(BUSY_MAX_WAIT_S, Math.max(afterS, 2 ** k));
+}
 
 const wait = (s: number) => new Promise<void>((resolve) => setTimeout(resolve, s * 1000));
 
@@ -183,19 +192,24 @@ function obtainToken(refused: boolean): Promise<string | null> {
 }
 
 /** Send a call with the token; on a 401 get a (new) token and send it again; a 503 with
- * Retry-After is sent again after the delay (BUSY_RETRIES times). `payload` is the request's
- * body as text (read from the request when not given). */
+ * Retry-After is sent again after busyDelayS (within BUSY_BUDGET_S in all). `payload` is the
+ * request's body as text (read from the request when not given). */
 async function authorised(req: Request, payload?: string): Promise<Response> {
   if (payload === undefined && req.body !== null) payload = await req.text();
   let used = tokenStore.get();
   let busy = 0;
+  let waitedS = 0;
   for (;;) {
     const res = await send(req, used, payload);
-    if (res.status === 503 && busy < BUSY_RETRIES) {
+    if (res.status === 503) {
       const after = retryAfterSeconds(res.headers.get("Retry-After"));
-      if (after !== null && after <= BUSY_MAX_WAIT_S && !req.signal.aborted) {
+      const delay = after === null ? null : busyDelayS(busy, after);
+      if (after !== null && after <= BUSY_MAX_WAIT_S && delay !== null
+          && waitedS + delay <= BUSY_BUDGET_S && !req.signal.aborted) {
         busy += 1;
-        await wait(after);
+        waitedS += delay;
+        await wait(delay);
+        if (req.signal.aborted) return res;
         continue;
       }
     }
