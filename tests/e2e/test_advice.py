@@ -27,8 +27,7 @@ def test_apply_the_best_order_and_open_the_report(page: Page, dashboard: str) ->
     best = page.locator('#advice-list li[data-suggestion="order-1"]')
     expect(best).to_contain_text("C1 → C2 → C3")
     best.locator("button.advice-apply").click()
-    expect(page.locator("#advice-status")).to_have_text("applied: saved as version 1",
-                                                        timeout=30_000)
+    expect(page.locator("#advice-status")).to_have_text("applied: saved as version 1")
     wait_until_drawn(page)
     expect(page.locator(MOIR)).to_have_attribute("data-status", "pass")
     assert re.search(r"plan=[0-9a-f-]+", page.url), page.url
@@ -66,7 +65,7 @@ def test_apply_the_smallest_dipole(page: Page, dashboard: str) -> None:
     expect(item).to_contain_text(re.compile(r"cross_product law, dipole ≤ [0-9.e+]+ A·m²"))
     item.locator("button.advice-apply").click()
     expect(page.locator("#advice-status")).to_have_text(
-        f"applied: saved as version {saved['version'] + 1}", timeout=30_000)
-    stored = httpx.get(f"{dashboard}/api/v1/plans/{saved['id']}", timeout=30).json()
+        f"applied: saved as version {saved['version'] + 1}")
+    stored = httpx.get(f"{dashboard}/api/v1/plans/{saved['id']}", timeout=60).json()
     control = stored["plan"]["environment"]["control"]
     assert control["law"] == "cross_product" and control["dipole_limit_A_m2"] > 0.0

@@ -79,7 +79,7 @@ def test_a_joint_is_edited_and_simulated_with_the_dynamic_model(
         "stiffness": {"translation_n_m": None, "rotation_n_m_rad": [40, 50, None]},
         "damping": {"translation_n_s_m": 0, "rotation_n_m_s_rad": [0, 5, 0]}}
 
-    expect_simulation(page, timeout_ms=25_000)
+    expect_simulation(page)
     expect(page.locator("#sim-message")).to_have_text("")
     expect_simulation(page, "done")
     expect(page.locator("#sim-note")).to_contain_text("kernel mujoco")
@@ -112,7 +112,7 @@ def test_a_dynamic_refusal_is_shown_at_its_field_in_the_editor(
         anchor_z.press("Tab")
     assert sent.value.post_data_json["options"] == {"model": "dynamic"}
     err = page.locator("#f-components_1_joint_stiffness_rotation_n_m_rad-err")
-    expect(err).to_contain_text("dynamic model:", timeout=60_000)
+    expect(err).to_contain_text("dynamic model:")
     expect(err).to_contain_text("lock it")
     expect(page.locator("#f-components_1_joint_stiffness_rotation_n_m_rad_1")).to_have_attribute(
         "aria-invalid", "true")
@@ -122,5 +122,5 @@ def test_a_dynamic_refusal_is_shown_at_its_field_in_the_editor(
     # the pivot back where it was: the refusal goes
     anchor_z.fill("5")
     anchor_z.press("Tab")
-    expect(err).to_have_text("", timeout=60_000)
+    expect(err).to_have_text("")
     expect(summary).to_be_hidden()

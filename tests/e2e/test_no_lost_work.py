@@ -25,7 +25,7 @@ def test_a_reload_offers_to_restore_the_unsaved_edits(page: Page, dashboard: str
     with new_analysis(page):
         name.fill("SPS2000, my unsaved edit")
         name.press("Enter")
-    page.wait_for_function(DRAFT_HAS, arg="SPS2000, my unsaved edit", timeout=10_000)
+    page.wait_for_function(DRAFT_HAS, arg="SPS2000, my unsaved edit")
 
     page.reload()
     assert dialogs == ["beforeunload"], dialogs  # leaving with unsaved edits asks first
@@ -58,7 +58,7 @@ def test_no_warning_and_no_offer_without_unsaved_edits(page: Page, dashboard: st
     with new_analysis(page):
         page.click("#undo")
     expect(name).to_have_value(original)
-    page.wait_for_function(f"() => !({DRAFT_HAS})('an edit undone')", timeout=10_000)
+    page.wait_for_function(f"() => !({DRAFT_HAS})('an edit undone')")
     page.reload()
     wait_until_drawn(page)
     assert dialogs == [], dialogs

@@ -22,7 +22,7 @@ def saved_plan_id(page: Page) -> str:
 
 def their_edit(dashboard: str, plan_id: str, **changes: object) -> None:
     """Another planner saves version 2, made from version 1."""
-    theirs = httpx.get(f"{dashboard}/api/v1/plans/{plan_id}", timeout=10).json()
+    theirs = httpx.get(f"{dashboard}/api/v1/plans/{plan_id}", timeout=60).json()
     for path, value in changes.items():
         doc = theirs["plan"]
         *head, last = path.split("__")
@@ -30,7 +30,7 @@ def their_edit(dashboard: str, plan_id: str, **changes: object) -> None:
             doc = doc[k]
         doc[last] = value
     r = httpx.put(f"{dashboard}/api/v1/plans/{plan_id}",
-                  json={"plan": theirs["plan"], "version": 1}, timeout=10)
+                  json={"plan": theirs["plan"], "version": 1}, timeout=60)
     assert r.status_code == 200 and r.json()["version"] == 2, r.text
 
 
@@ -59,7 +59,7 @@ def test_a_conflict_keeps_both_sides_changes(page: Page, dashboard: str) -> None
     with new_analysis(page):
         page.click("#conflict-mine")
     expect(page.locator("#store-note")).to_have_text("merged with version 2 and saved as version 3")
-    stored = httpx.get(f"{dashboard}/api/v1/plans/{plan_id}", timeout=10).json()
+    stored = httpx.get(f"{dashboard}/api/v1/plans/{plan_id}", timeout=60).json()
     assert stored["version"] == 3
     assert stored["plan"]["name"] == "SPS2000, my edit"
     assert stored["plan"]["orbit"]["altitude_km"] == 1100  # their change is not dropped
@@ -79,7 +79,7 @@ def test_a_field_both_changed_is_chosen(page: Page, dashboard: str) -> None:
     row.get_by_label("theirs").check()
     page.click("#conflict-mine")
     expect(page.locator("#store-note")).to_contain_text("saved as version 3")
-    stored = httpx.get(f"{dashboard}/api/v1/plans/{plan_id}", timeout=10).json()["plan"]
+    stored = httpx.get(f"{dashboard}/api/v1/plans/{plan_id}", timeout=60).json()["plan"]
     assert stored["name"] == "SPS2000, their name" and stored["orbit"]["altitude_km"] == 1100
 
 
@@ -109,7 +109,7 @@ def test_history_compare_restore_and_delete(page: Page, dashboard: str) -> None:
     expect(page.locator("#store-note")).to_have_text("version 1 restored as version 3")
     expect(page.locator("#f-name")).to_have_value(original)
     expect(revisions.locator("li[data-version='3']")).to_contain_text("restored from version 1")
-    assert httpx.get(f"{dashboard}/api/v1/plans/{plan_id}", timeout=10).json()["version"] == 3
+    assert httpx.get(f"{dashboard}/api/v1/plans/{plan_id}", timeout=60).json()["version"] == 3
 
     page.on("dialog", lambda d: d.accept())  # "Delete … from the list?"
     page.click("#history-back")
@@ -117,6 +117,6 @@ def test_history_compare_restore_and_delete(page: Page, dashboard: str) -> None:
     entry.get_by_role("button", name="Delete").click()
     expect(page.locator("#store-note")).to_contain_text("deleted")
     expect(page.locator(f"#plan-list li[data-plan='{plan_id}']")).to_have_count(0)
-    assert httpx.get(f"{dashboard}/api/v1/plans/{plan_id}", timeout=10).status_code == 404
+    assert httpx.get(f"{dashboard}/api/v1/plans/{plan_id}", timeout=60).status_code == 404
     # the page now holds the only copy: unsaved work
     expect(page.locator("#plan-title")).to_contain_text("•")

@@ -19,10 +19,10 @@ def test_save_open_and_resolve_a_conflict(page: Page, dashboard: str) -> None:
     plan_id = m.group(1)
 
     # another planner saves a new version of the same plan meanwhile
-    theirs = httpx.get(f"{dashboard}/api/v1/plans/{plan_id}", timeout=10).json()
+    theirs = httpx.get(f"{dashboard}/api/v1/plans/{plan_id}", timeout=60).json()
     theirs["plan"]["name"] = "SPS2000, their edit"
     r = httpx.put(f"{dashboard}/api/v1/plans/{plan_id}",
-                  json={"plan": theirs["plan"], "version": 1}, timeout=10)
+                  json={"plan": theirs["plan"], "version": 1}, timeout=60)
     assert r.status_code == 200 and r.json()["version"] == 2
 
     name = page.locator("#f-name")
@@ -37,7 +37,7 @@ def test_save_open_and_resolve_a_conflict(page: Page, dashboard: str) -> None:
     expect(row).to_have_attribute("data-change", "conflict")
     page.click("#conflict-mine")
     expect(page.locator("#store-note")).to_contain_text("as version 3")
-    stored = httpx.get(f"{dashboard}/api/v1/plans/{plan_id}", timeout=10).json()
+    stored = httpx.get(f"{dashboard}/api/v1/plans/{plan_id}", timeout=60).json()
     assert stored["version"] == 3 and stored["plan"]["name"] == "SPS2000, my edit"
 
     # open it again from the store list, in a fresh tab

@@ -65,7 +65,7 @@ def test_a_running_simulation_can_be_cancelled(page: Page, dashboard: str) -> No
     expect(page.locator("#sim-message")).to_contain_text("above the limit of 500 orbits")
     page.fill("#sim-t-end", "200")  # about ten seconds of work
     page.click("#sim-run")
-    expect_simulation(page, "running", timeout_ms=30_000)
+    expect_simulation(page, "running")
     page.click("#sim-cancel")
     expect_simulation(page, "cancelled")
     expect(page.locator("#sim-run")).to_be_enabled()

@@ -76,7 +76,7 @@ def test_selecting_a_step_highlights_it_and_the_link_reopens_it(page: Page, dash
     expect(page.locator("#step-1")).to_have_class("step selected")
     assert "step=1" in page.url
     page.wait_for_function("""() => document.getElementById('map-plot').data
-        .some((t) => t.name === 'step 1 (selected)')""", timeout=10_000)
+        .some((t) => t.name === 'step 1 (selected)')""")
     highlighted = page.evaluate("""() => {
         const d = document.getElementById('map-plot').data;
         const sel = d.find((t) => t.name === 'step 1 (selected)');
@@ -120,7 +120,7 @@ PLOT = """(id) => {
 
 
 def _analysis(dashboard: str, preset: str) -> Any:
-    plan = httpx.get(f"{dashboard}/api/v1/presets/{preset}", timeout=30).json()
+    plan = httpx.get(f"{dashboard}/api/v1/presets/{preset}", timeout=60).json()
     r = httpx.post(f"{dashboard}/api/v1/analyze", json={"plan": plan}, timeout=120)
     assert r.status_code == 200, r.text
     return r.json()
@@ -143,7 +143,7 @@ def test_the_map_colours_by_status_labels_every_area_and_never_clips(
     assert len(traces["stable (Lagrange)"]["x"]) == passes
     assert len(traces["step ends"]["x"]) == len(a["steps"])  # the numbered step markers
     # every area in view is labelled with the API's words, the unstable one included
-    areas = httpx.get(f"{dashboard}/api/v1/stability-map", timeout=30).json()["areas"]
+    areas = httpx.get(f"{dashboard}/api/v1/stability-map", timeout=60).json()["areas"]
     assert "unstable: roll-yaw divergent" in plot["annotations"]
     assert set(plot["annotations"]) <= {x["label"] for x in areas}
     assert any(t.startswith("Lagrange region") for t in plot["annotations"])
@@ -157,7 +157,7 @@ def test_the_map_colours_by_status_labels_every_area_and_never_clips(
     names = [t["name"] for t in k["data"]]
     assert names[:3] == ["k_roll", "k_pitch", "k_yaw"]
     conditions = {c["name"]: c["label"]
-                  for c in httpx.get(f"{dashboard}/api/v1/stability-map", timeout=30).json()[
+                  for c in httpx.get(f"{dashboard}/api/v1/stability-map", timeout=60).json()[
                       "conditions"]}
     assert {f"margin, set by {conditions[b]}" for b in set(s["binding"])} == set(names[3:])
     worst = min(range(len(s["margin"])), key=lambda i: s["margin"][i])
@@ -180,7 +180,7 @@ def test_the_map_keeps_a_sensible_shape_at_every_width(page: Page, dashboard: st
             page.wait_for_function("""(w) => {
                 const gd = document.getElementById('map-plot');
                 return gd._fullLayout && Math.abs(gd._fullLayout.width - gd.clientWidth) < 2;
-            }""", arg=width, timeout=30_000)
+            }""", arg=width)
             p: Any = page.evaluate(PLOT, "map-plot")
             ratio = p["xlen"] / p["ylen"]
             assert 0.8 <= ratio <= 1.25, (width, whole, p["xlen"], p["ylen"])
@@ -209,7 +209,7 @@ def test_labels_follow_the_order_and_pins_stay_distinct(page: Page, dashboard: s
     names.nth(0).fill("baseline")
     names.nth(0).dispatch_event("change")
     page.wait_for_function("""() => document.getElementById('map-plot').data
-        .some((t) => t.name === 'baseline')""", timeout=30_000)
+        .some((t) => t.name === 'baseline')""")
     names.nth(1).fill("baseline")
     names.nth(1).dispatch_event("change")
     expect(page.locator("#pin-note")).to_contain_text("names another trajectory")

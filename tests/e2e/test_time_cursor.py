@@ -80,7 +80,7 @@ def test_one_cursor_moves_every_view(page: Page, dashboard: str) -> None:
     expect(page.locator("#instant-slider")).to_have_value(str(i))
     # (dispatched: the software-rendered WebGL frame keeps a busy page from "stable")
     page.locator("#play").dispatch_event("click")
-    page.wait_for_function(f"() => !/[?&]i={i}(&|$)/.test(location.search)", timeout=60_000)
+    page.wait_for_function(f"() => !/[?&]i={i}(&|$)/.test(location.search)")
     page.locator("#play").dispatch_event("click")
     expect(page.locator("#play")).to_have_attribute("aria-pressed", "false")
     page.locator("#tab-simulation").dispatch_event("click")

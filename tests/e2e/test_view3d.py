@@ -20,7 +20,7 @@ from tests.e2e.conftest import artifact, open_dashboard
 
 def _view(page: Page, dashboard: str) -> dict[str, object]:
     view_id = page.locator("#viser-frame").get_attribute("data-view")
-    r = httpx.get(f"{dashboard}/api/v1/viewer/views/{view_id}", timeout=10)
+    r = httpx.get(f"{dashboard}/api/v1/viewer/views/{view_id}", timeout=60)
     assert r.status_code == 200, r.text
     out: dict[str, object] = r.json()
     return out
@@ -73,11 +73,11 @@ def test_the_3d_view_loads_and_shows_the_structure(page: Page, dashboard: str) -
     v = _view(page, dashboard)
     assert v["parts"] == 173 and v["step_index"] == 13
     assert page.locator("#viser-frame").get_attribute("data-port") == str(v["port"])
-    assert httpx.get(f"http://127.0.0.1:{v['port']}/", timeout=10).status_code == 200
+    assert httpx.get(f"http://127.0.0.1:{v['port']}/", timeout=60).status_code == 200
     _drawn(page)  # the structure is drawn
 
     # scrub to the middle of C1: the struts are moving, and the view follows
-    plan = httpx.get(f"{dashboard}/api/v1/presets/sps2000-c1-c2-c3", timeout=10).json()
+    plan = httpx.get(f"{dashboard}/api/v1/presets/sps2000-c1-c2-c3", timeout=60).json()
     steps = httpx.post(f"{dashboard}/api/v1/analyze", json={"plan": plan, "samples_per_step": 50},
                        timeout=60).json()["samples"]["step_index"]
     page.locator("#instant-slider").fill(
