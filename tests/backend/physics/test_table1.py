@@ -174,3 +174,17 @@ def test_several_structures_at_once_are_each_structure_alone() -> None:
     direct = np.cross(b.centroid_m - np.array([-1.0, 2.0, 0.0]), forces).sum(axis=1)
     np.testing.assert_allclose(srp, direct, rtol=1e-12, atol=1e-18)
     assert np.all(batched[1].torques_n_m["solar_pressure"] == 0.0)
+
+
+@pytest.mark.parametrize("samples", [180, 360])
+def test_the_tables_density_from_nrlmsis_4_degrees_apart_is_nrlmsis_at_every_instant(
+        samples: int) -> None:
+    from orbitwright.physics.environment import along_orbit as ao
+
+    orbit, env = table1.OrbitGeometry(1000e3, 0.5, 1.0), table1.Environment(JD)
+    t = np.arange(samples) * orbit.period_s / samples
+    full = ao.sample(orbit, env, t).density_kg_m3
+    table = table1.orbit_samples(orbit, env, samples).density_kg_m3
+    assert ao.density_stride(2.0 * math.pi / samples) == samples // 90  # NRLMSIS every 4°
+    assert not np.array_equal(table, full)  # splined between the nodes
+    assert np.max(np.abs(table / full - 1.0)) < 1e-4  # as the run's table (test_along_orbit)

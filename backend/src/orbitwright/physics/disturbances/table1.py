@@ -116,9 +116,12 @@ def gravity_gradient_restoring_n_m(inertia_kg_m2: ArrayLike, rate_rad_s: float,
 def orbit_samples(orbit: OrbitGeometry, env: Environment, samples: int = 180
                   ) -> along_orbit.Samples:
     """The environment at the instants :func:`disturbance_table` samples (one orbit from the
-    epoch, ``samples`` even instants)."""
+    epoch, ``samples`` even instants); NRLMSIS at most 4° of orbit apart and splined between
+    (:func:`~orbitwright.physics.environment.along_orbit.density_stride`: every second
+    instant of the default 180)."""
     t = np.arange(samples, dtype=np.float64) * np.float64(orbit.period_s / samples)
-    return along_orbit.sample(orbit, env, t)
+    return along_orbit.sample(orbit, env, t,
+                              along_orbit.density_stride(2.0 * math.pi / samples))
 
 
 def disturbance_table(inertia_kg_m2: ArrayLike, cg_m: ArrayLike, surfaces: Surfaces,

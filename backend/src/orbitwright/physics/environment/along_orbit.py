@@ -132,7 +132,18 @@ def sample(orbit: OrbitGeometry, env: Environment, t_s: ArrayLike, density_strid
 ROWS_PER_ORBIT = 720
 """Rows of a :class:`Table` per orbit (every 0.5° of orbit angle)."""
 
-DENSITY_STRIDE = 8
+DENSITY_NODE_SPACING_RAD = math.radians(4.0)
+"""Orbit angle between the instants where NRLMSIS is evaluated when it is splined between
+them (:func:`sample`'s ``density_stride``; tested at this spacing to 1e-4 of NRLMSIS)."""
+
+
+def density_stride(step_rad: float) -> int:
+    """The ``density_stride`` for even instants ``step_rad`` of orbit angle apart: NRLMSIS
+    at most :data:`DENSITY_NODE_SPACING_RAD` apart (1: at every instant)."""
+    return max(1, math.floor(DENSITY_NODE_SPACING_RAD / step_rad * (1.0 + 1e-9)))
+
+
+DENSITY_STRIDE = density_stride(2.0 * math.pi / ROWS_PER_ORBIT)
 """A :class:`Table` evaluates NRLMSIS at every 8th row (4° of orbit) and splines the rest."""
 CHANNELS = 11
 """Values of a :class:`Table` row: sun (3), lit fraction, field (3), density, wind (3)."""
@@ -173,7 +184,7 @@ class Table:
         coef[2, :, LIT] = np.diff(rows[:, LIT]) / self.dt_s
         coef[3, :, LIT] = rows[:-1, LIT]
         self._coef = np.ascontiguousarray(coef.transpose(1, 2, 0))  # (n - 1, 11, 4)
-        self._flat: list[list[float]] = self._coef.reshape(n - 1, -1).tolist()
+        self._flat_rows: list[list[float]] | None = None
         self._n = n - 1
         slope = coef[2, :, LIT]
         kinks = np.flatnonzero(np.abs(np.diff(slope)) > 1e-12 / self.dt_s) + 1
@@ -183,6 +194,15 @@ class Table:
         tc = min(max(t_s, 0.0), self.t_end_s)
         i = min(int(tc / self.dt_s), self._n - 1)
         return i, tc - i * self.dt_s
+
+    @property
+    def _flat(self) -> list[list[float]]:
+        """The coefficients as Python floats for :meth:`row`, built on its first call: the
+        compiled kernels never need them, and for a long run the conversion costs as much as
+        the models (half the table's cost at 10 orbits)."""
+        if self._flat_rows is None:
+            self._flat_rows = self._coef.reshape(self._n, -1).tolist()
+        return self._flat_rows
 
     def row(self, t_s: float) -> list[float]:
         """The 11 interpolated values [sun (3), lit, field (3), density, wind (3)] at ``t_s``."""
