@@ -217,21 +217,39 @@ def wired() -> None:
         "components": [c.model_dump(exclude_none=True) for c in sps2000.final_structure(300.0)],
         "environment": ENVIRONMENT})
     period = CircularOrbit(1000e3).period_s
-    cases = (("rigid", final, 2.0 * period), ("kinematic", s.Plan.model_validate(doc),
-                                               1.5 * period))
+    kinematic = s.Plan.model_validate(doc)
+    plan_end = convert.sequence(kinematic).t_end_s
+    # the lengths a planner runs: the default (the plan's end + 2 orbits; the finished
+    # structure has no steps: 2 orbits) and 10 orbits; from rest, and with the seeded offset
+    # of the verdict's runs (orbitwright.assess.PERTURBATION)
+    cases = (("rigid", final, 2.0 * period), ("rigid", final, 10.0 * period),
+             ("kinematic", kinematic, plan_end + 2.0 * period),
+             ("kinematic", kinematic, 10.0 * period))
+    offset = simulation.Perturbation(angle_deg=0.01, rate_deg_s=1e-5, seed=0)
     for model, plan, t_end in cases:
-        def run(torques: tuple[str, ...], control: dict[str, object] | None,
-                plan: s.Plan = plan, model: str = model, t_end: float = t_end) -> float:
-            p = simulation.prepare(plan, model=model, torques=torques,  # type: ignore[arg-type]
-                                   t_end_s=t_end, control=control)
-            t0 = time.perf_counter()
-            simulation.run(p)
-            return time.perf_counter() - t0
-        gg = min(run(("gravity_gradient",), None) for _ in range(2))
-        every = min(run(ALL_TORQUES, CONTROL) for _ in range(2))
-        print(f"{model}: GG alone {gg:.2f} s, every disturbance + control {every:.2f} s "
-              f"({every / gg:.2f}×)")
+        for perturbation in (None, offset):
+            def run(torques: tuple[str, ...], control: dict[str, object] | None,
+                    plan: s.Plan = plan, model: str = model, t_end: float = t_end,
+                    perturbation: simulation.Perturbation | None = perturbation
+                    ) -> tuple[float, int, int]:
+                p = simulation.prepare(plan, model=model,  # type: ignore[arg-type]
+                                       torques=torques, t_end_s=t_end, control=control,
+                                       perturbation=perturbation)
+                t0 = time.perf_counter()
+                r = simulation.run(p)
+                return time.perf_counter() - t0, r.rhs_evaluations, len(r.segments_s)
+            gg = min(run(("gravity_gradient",), None) for _ in range(REPEATS))
+            every = min(run(ALL_TORQUES, CONTROL) for _ in range(REPEATS))
+            print(f"{model} {t_end / period:.2f} orbits, "
+                  f"{'offset' if perturbation else 'from rest'}: GG alone {gg[0]:.3f} s "
+                  f"({gg[1]} evaluations, {gg[2]} segments), every disturbance + control "
+                  f"{every[0]:.3f} s ({every[1]} evaluations, {every[2]} segments): "
+                  f"{every[0] / gg[0]:.2f}× (evaluations {every[1] / gg[1]:.1f}×)")
+    print(f"load average {os.getloadavg()[0]:.2f}")
 
+
+REPEATS = 3
+"""Best of this many runs of each engine case."""
 
 if __name__ == "__main__":
     if "--wired-only" not in sys.argv:

@@ -214,6 +214,10 @@ class SegmentSpan(NamedTuple):
     """Nothing moves in it: the inertia, the CG and every part are constant."""
     cg_m: FloatArray
     """``(3,)`` the system CG in the structure frame where ``static``."""
+    piece_s: tuple[float, float] | None = None
+    """The span of the integration piece this segment was cut from at the torque models'
+    breakpoints (the same for every segment cut from it; None: the segment itself): what
+    depends on the structure alone may be built once over it and shared."""
 
 
 @runtime_checkable

@@ -232,3 +232,42 @@ def test_segments_compile_where_parts_move_without_turning_and_not_where_they_tu
     assert fits
     for p in fits:
         assert _Segment(p, turning, OM, [srp2]).integrate is None
+
+
+def test_a_moving_piece_cut_at_breakpoints_shares_one_moment_fit_valid_in_every_cut() -> None:
+    seq = _sequence()
+    st = _structure(seq)
+    table = _table(seq.t_end_s)
+    models = _models(table, st, "paper_pitch")
+    srp, aero = models[1], models[2]
+    moving = next(it for it in Kinematic(seq).start(
+        t_end_s=seq.t_end_s, orbit_rate_rad_s=OM, angles_rad=np.zeros(3),
+        rates_rad_s=np.zeros(3), torques=models).items
+        if isinstance(it, _Piece) and it.kind == "fit")
+    whole = moving.whole or (moving.t0, moving.t1)
+    cuts = np.linspace(whole[0], whole[1], 4)
+    pieces = [moving.split(float(a), float(b)) for a, b in itertools.pairwise(cuts)]
+    assert all(p.whole == whole for p in pieces)
+    engine = load()
+    rng = np.random.default_rng(9)
+    kernels = []
+    for p in pieces:
+        span = SegmentSpan(p.t0, p.t1, p.step_index, p.step_start_s, False, np.zeros(3),
+                           p.whole)
+        one = srp.for_segment(span)  # type: ignore[attr-defined]
+        other = aero.for_segment(span)  # type: ignore[attr-defined]
+        kernels.append(one)
+        assert one.moments is other.moments  # fitted once for both models
+        for t in np.linspace(p.t0, p.t1, 5):  # and it is the Python torque in every cut
+            tau = float(t) - p.step_start_s
+            conf = seq.evaluate(p.step_index, tau)
+            c = dcm_from_quaternion(rng.normal(size=4))
+            ctx = TorqueContext(OM, OM * t, conf.inertia_kg_m2[0], float(conf.mass_kg[0]),
+                                conf.cg_m[0], p.step_index, tau)
+            ref = srp.torque(float(t), c, np.zeros(3), ctx)  # type: ignore[attr-defined]
+            k = one.compiled_torque()
+            out, _ = engine.loads(np.array([k.kernel]), np.asarray(k.params)[None],
+                                  np.array([float(t)]), c.reshape(1, 9), np.zeros((1, 3)),
+                                  np.zeros((1, 6)), OM, False)
+            assert np.abs(out[0, 0] - ref).max() <= 1e-10 * np.abs(ref).max()
+    assert all(k.moments is kernels[0].moments for k in kernels)  # one fit for the piece

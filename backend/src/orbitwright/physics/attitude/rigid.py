@@ -167,11 +167,14 @@ class _Piece:
     fit_a: float = 0.0  # step-local interval of the Chebyshev fit
     fit_b: float = 0.0
     coef: FloatArray | None = None  # (degree + 1, 12)
+    whole: tuple[float, float] | None = None
+    """The piece this one was split from (:meth:`split`; None: not split)."""
 
     def split(self, a: float, b: float) -> _Piece:
         """The part of this segment from ``a`` to ``b``."""
         return _Piece(a, b, self.step_index, self.step_start_s, self.kind, self.mass,
-                      self.inertia, self.h, self.cg, self.fit_a, self.fit_b, self.coef)
+                      self.inertia, self.h, self.cg, self.fit_a, self.fit_b, self.coef,
+                      self.whole or (self.t0, self.t1))
 
 
 @dataclass
@@ -547,6 +550,11 @@ class _Segment:
         self.models = list(models)
         if piece.kind == "static":
             scale_inertia = piece.inertia
+        elif piece.kind == "fit" and piece.coef is not None:  # the interpolant (to 1e-13)
+            half = 0.5 * (piece.fit_b - piece.fit_a)
+            x = (piece.t0 - piece.step_start_s - piece.fit_a - half) / half
+            scale_inertia = np.asarray(np.polynomial.chebyshev.chebval(
+                x, piece.coef[:, :6]))[_I_INDEX].reshape(3, 3)
         else:
             assert seq is not None
             scale_inertia = seq.evaluate(piece.step_index,
@@ -557,7 +565,7 @@ class _Segment:
         h_ref = omega * float(moments[2])
         self.atol_scale = np.array([1.0, 1.0, 1.0, 1.0, h_ref, h_ref, h_ref])
         span = SegmentSpan(piece.t0, piece.t1, piece.step_index, piece.step_start_s,
-                           piece.kind == "static", piece.cg)
+                           piece.kind == "static", piece.cg, piece.whole)
         models = [mo.for_segment(span) if hasattr(mo, "for_segment") else mo
                   for mo in models]
         self.models = models

@@ -63,6 +63,10 @@ class StructureSurfaces:
         self.moving = frozenset(moving_steps)
         self._cache: dict[tuple[int, frozenset[str]], sf.Surfaces] = {}
         self._part_cache: dict[tuple[int, int], tuple[mp.Body, sf.Surfaces]] = {}
+        self.fits: dict[tuple[int, float, float], object] = {}
+        """What the surface torque models fit once per integration piece and share (their
+        first moments where parts move: :func:`~.torque_models.moment_fit`), by step and
+        step-local interval."""
 
     def _moving_now(self, step_index: int, tau_s: float) -> bool:
         if step_index < 0 or step_index not in self.moving:

@@ -31,7 +31,6 @@ from typing import Literal
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy.optimize import brentq
 
 from orbitwright.physics import mass_properties as mp
 from orbitwright.physics.control import geomagnetic as control_laws
@@ -60,7 +59,7 @@ SURFACE_FIXED = 8
 r"""Floats per element before its moment's coefficients: unit normal or axis (3), ρ_s, ρ_d,
 C_D, two-sided (1/0), cylinder (1/0); then ``n`` × 3 Chebyshev coefficients of its first
 moment about the system CG, :math:`A_k(\mathbf c_k - \mathbf g)` (constant: ``n`` = 1)."""
-_FIT_SIZES = (16, 32)
+_FIT_SIZES = (8, 16, 32)
 _FIT_TOL = 1e-13
 CONTROL_HEAD = 6
 """Leading parameters of the control kernel: law (0 the paper's pitch law, 1 cross
@@ -123,6 +122,26 @@ def moment_fit(structure: StructureSurfaces, span: SegmentSpan
     return None
 
 
+def piece_moment_fit(structure: StructureSurfaces, span: SegmentSpan
+                     ) -> tuple[sf.Surfaces, FloatArray, tuple[float, float]] | None:
+    """:func:`moment_fit` over the integration piece the segment was cut from
+    (:attr:`~orbitwright.physics.torques.SegmentSpan.piece_s`; valid on every segment of it,
+    whose step-local times lie in its interval), fitted once per piece for every surface model
+    (``structure.fits``); over the segment alone where the piece's fit does not converge."""
+    whole = span.piece_s or (span.t0_s, span.t1_s)
+    spans = [span._replace(t0_s=whole[0], t1_s=whole[1])]
+    if whole != (span.t0_s, span.t1_s):
+        spans.append(span)
+    for sp in spans:
+        key = (sp.step_index, sp.t0_s - sp.step_start_s, sp.t1_s - sp.step_start_s)
+        if key not in structure.fits:
+            structure.fits[key] = moment_fit(structure, sp)
+        fit = structure.fits[key]
+        if fit is not None:
+            return fit  # type: ignore[return-value]
+    return None
+
+
 def _to_body(c_bl: FloatArray, v: list[float]) -> FloatArray:
     return np.asarray(c_bl @ np.array(v))
 
@@ -181,7 +200,7 @@ class _SurfaceLoads:
             s = self.structure.at(span.step_index, tau)
             moments = (s.area_m2[:, None] * (s.centroid_m - np.asarray(span.cg_m, float)))
             return _SegmentSurfaces(self, s, moments[None], (0.0, 1.0), span)
-        fit = moment_fit(self.structure, span)
+        fit = piece_moment_fit(self.structure, span)
         if fit is None:
             return self
         return _SegmentSurfaces(self, fit[0], fit[1], fit[2], span)
@@ -364,9 +383,12 @@ class MagneticControl:
         if self.law not in ("paper_pitch", "cross_product"):
             raise ValueError(f"unknown control law {self.law!r}")
 
-    def _window_margin(self, t_s: float) -> float:
-        bx, _, bz = self.table.row(t_s)[4:7]
-        return abs(bx) - math.cos(self.window_rad) * math.hypot(bx, bz)
+    def _window_margin(self, t_s: ArrayLike) -> FloatArray:
+        r""":math:`|B_x| - \cos w\sqrt{B_x^2 + B_z^2}` at ``t_s`` ``(m,)``: ≥ 0 inside the
+        window."""
+        b = self.table.rows(t_s)[:, 4:7]
+        return np.asarray(np.abs(b[:, 0]) - math.cos(self.window_rad) * np.hypot(b[:, 0],
+                                                                                  b[:, 2]))
 
     def inside_window(self, t_s: ArrayLike) -> NDArray[np.bool_]:
         """Whether the paper law's window is open at ``t_s`` (class docstring); ``(m,)``."""
@@ -382,11 +404,18 @@ class MagneticControl:
             return np.zeros(0)
         if self._edges is None:
             grid = np.arange(self.table._n + 1) * self.table.dt_s
-            b = self.table.rows(grid)[:, 4:7]
-            g = np.abs(b[:, 0]) - math.cos(self.window_rad) * np.hypot(b[:, 0], b[:, 2])
+            g = self._window_margin(grid)
             flips = np.flatnonzero(np.sign(g[:-1]) * np.sign(g[1:]) < 0.0)
-            self._edges = np.array([brentq(self._window_margin, grid[i], grid[i + 1],
-                                           xtol=1e-9) for i in flips])
+            # every sign change bisected at once to 1e-9 s (vectorised: a Python root finder
+            # per edge cost as much as the integration of a short run)
+            lo, hi, g_lo = grid[flips], grid[flips + 1], g[flips]
+            for _ in range(max(1, math.ceil(math.log2(self.table.dt_s / 1e-9)))):
+                mid = 0.5 * (lo + hi)
+                g_mid = self._window_margin(mid)
+                left = np.sign(g_mid) == np.sign(g_lo)
+                lo, g_lo = np.where(left, mid, lo), np.where(left, g_mid, g_lo)
+                hi = np.where(left, hi, mid)
+            self._edges = 0.5 * (lo + hi)
         e = self._edges
         return np.asarray(e[(e > t0_s) & (e < t1_s)])
 
