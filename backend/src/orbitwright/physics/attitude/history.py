@@ -142,15 +142,21 @@ def segment_columns(t: FloatArray, step_index: int, omega: float, q: FloatArray,
                     rates_rel: FloatArray, rates_inertial: FloatArray, mass: FloatArray,
                     inertia: FloatArray, h_rel: FloatArray, h_body: FloatArray,
                     jacobi: FloatArray, cg: FloatArray, cg_velocity: FloatArray,
-                    torques: Mapping[str, FloatArray]) -> dict[str, FloatArray]:
+                    torques: Mapping[str, FloatArray], constant_inertia: bool = False
+                    ) -> dict[str, FloatArray]:
     """The sampled columns of one segment as every model outputs them (``m`` samples, SI):
     the attitude ``q``, ``c`` (:math:`C_{BL}`) and rates as given, the total angular momentum
     ``h_body`` also in inertial axes, the principal-axis offset of ``inertia``, the largest
     angle between a body axis and its LVLH axis, and the base's offset ``-cg`` from the system
-    CG (paper eq. (18))."""
+    CG (paper eq. (18)); ``constant_inertia``: the same tensor at every sample (its principal
+    axes found once)."""
     h_inertial = np.einsum("nji,nj->ni", lvlh_to_inertial_dcm(t, omega),
                            np.einsum("nji,nj->ni", c, h_body))
-    _, axes = principal_axes(inertia)
+    if constant_inertia and t.shape[0] > 1:
+        _, one = principal_axes(inertia[:1])
+        axes = np.broadcast_to(one, inertia.shape)
+    else:
+        _, axes = principal_axes(inertia)
     diag = np.clip(np.min(np.diagonal(c, axis1=1, axis2=2), axis=1), -1.0, 1.0)
     out = {
         "t_s": t,

@@ -569,8 +569,16 @@ class _Segment:
         models = [mo.for_segment(span) if hasattr(mo, "for_segment") else mo
                   for mo in models]
         self.models = models
-        self.rhs = _make_rhs(piece, seq, omega, models)
         self.integrate = _compiled(piece, omega, models) if compiled else None
+        self._rhs: Callable[[float, FloatArray], FloatArray] | None = None
+
+    @property
+    def rhs(self) -> Callable[[float, FloatArray], FloatArray]:
+        """The Python right-hand side (built when first asked for: a compiled segment never
+        needs it)."""
+        if self._rhs is None:
+            self._rhs = _make_rhs(self.piece, self.seq, self.omega, self.models)
+        return self._rhs
 
     @staticmethod
     def enter(y: FloatArray) -> FloatArray:
@@ -634,7 +642,8 @@ class _Segment:
             jac = (0.5 * np.einsum("ni,nij,nj->n", wr, inertia, wr)
                    - 0.5 * omega**2 * np.einsum("ni,nij,nj->n", n, inertia, n) + potential)
         return segment_columns(t, piece.step_index, omega, q, c, wr, w, mass, inertia, h, hb,
-                               jac, cg, cgv, torques)
+                               jac, cg, cgv, torques,
+                               constant_inertia=piece.kind == "static" or seq is None)
 
 
 def _split_at_breakpoints(items: Sequence[_Piece | _Reset], models: Sequence[TorqueModel]

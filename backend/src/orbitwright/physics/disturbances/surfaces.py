@@ -210,15 +210,12 @@ def merged(s: Surfaces, decimals: int = 9) -> Surfaces:
         (key[:, 1] == 0) & (key[:, 2] < 0)))))
     key[flip, :3] *= -1.0
     key = key + 0.0  # no negative zeros
-    _, group = np.unique(key, axis=0, return_inverse=True)
+    _, first, group = np.unique(key, axis=0, return_index=True, return_inverse=True)
     group = np.asarray(group).reshape(-1)
     g = int(group.max()) + 1
     area = np.asarray(np.bincount(group, weights=s.area_m2, minlength=g), dtype=np.float64)
     centroid = np.stack([np.bincount(group, weights=s.area_m2 * s.centroid_m[:, j],
                                      minlength=g) for j in range(3)], -1) / area[:, None]
-    first = np.full(g, -1)
-    for i in range(s.count - 1, -1, -1):
-        first[group[i]] = i
     normal = np.where(flip[first][:, None], -s.normal[first], s.normal[first])
     return Surfaces(centroid, normal, area, s.specular[first], s.diffuse[first],
                     s.drag_coefficient[first], s.two_sided[first], s.cylinder[first])
