@@ -543,7 +543,10 @@ class _Segment:
     jacobian = None
 
     def __init__(self, piece: _Piece, seq: ConstructionSequence | None, omega: float,
-                 models: Sequence[TorqueModel], compiled: bool = True) -> None:
+                 models: Sequence[TorqueModel], compiled: bool = True,
+                 scales: dict[int, FloatArray] | None = None) -> None:
+        """``scales``: the tolerance scales of static pieces already checked, by their inertia
+        (the pieces split from one at breakpoints share its tensor: checked once)."""
         self.piece = piece
         self.seq = seq
         self.omega = omega
@@ -559,11 +562,17 @@ class _Segment:
             assert seq is not None
             scale_inertia = seq.evaluate(piece.step_index,
                                          piece.t0 - piece.step_start_s).inertia_kg_m2[0]
-        _check_extent(scale_inertia,
-                      f"step {piece.step_index} at t = {piece.t0:.6g} s: the structure")
-        moments = np.linalg.eigvalsh(scale_inertia)
-        h_ref = omega * float(moments[2])
-        self.atol_scale = np.array([1.0, 1.0, 1.0, 1.0, h_ref, h_ref, h_ref])
+        known = None if scales is None or piece.kind != "static" else scales.get(
+            id(piece.inertia))
+        if known is None:
+            _check_extent(scale_inertia,
+                          f"step {piece.step_index} at t = {piece.t0:.6g} s: the structure")
+            moments = np.linalg.eigvalsh(scale_inertia)
+            h_ref = omega * float(moments[2])
+            known = np.array([1.0, 1.0, 1.0, 1.0, h_ref, h_ref, h_ref])
+            if scales is not None and piece.kind == "static":
+                scales[id(piece.inertia)] = known
+        self.atol_scale = known
         span = SegmentSpan(piece.t0, piece.t1, piece.step_index, piece.step_start_s,
                            piece.kind == "static", piece.cg, piece.whole)
         models = [mo.for_segment(span) if hasattr(mo, "for_segment") else mo
@@ -679,9 +688,11 @@ class _Run:
         self.y0 = y0
         self.omega = omega
         self.models = list(models)
+        self._scales: dict[int, FloatArray] = {}  # the items hold the tensors alive
 
     def segment(self, piece: _Piece) -> _Segment:
-        return _Segment(piece, self.seq, self.omega, self.models, self.compiled)
+        return _Segment(piece, self.seq, self.omega, self.models, self.compiled,
+                        self._scales)
 
     @staticmethod
     def extras() -> dict[str, Any]:

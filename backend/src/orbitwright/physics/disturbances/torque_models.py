@@ -27,7 +27,7 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
-from typing import Literal
+from typing import Literal, cast
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -68,15 +68,22 @@ _LAW_CODES = {"paper_pitch": 0.0, "cross_product": 1.0}
 
 
 def surface_params(head: float, s: sf.Surfaces, moments: FloatArray, fit: tuple[float, float,
-                   float], table: FloatArray) -> FloatArray:
+                   float], table: FloatArray, rows: FloatArray | None = None) -> FloatArray:
     """A surface kernel's parameters: the elements ``s`` (their normals and properties) with
     the Chebyshev coefficients ``moments (n, k, 3)`` of their first moments about the system
-    CG on the step-local interval ``fit`` = (step start, a, b), then the packed table."""
+    CG on the step-local interval ``fit`` = (step start, a, b), then the packed table;
+    ``rows``: :func:`surface_rows` of ``s`` and ``moments`` where already built."""
+    return np.concatenate([[head, float(s.count), float(moments.shape[0]), *fit],
+                           surface_rows(s, moments) if rows is None else rows, table])
+
+
+def surface_rows(s: sf.Surfaces, moments: FloatArray) -> FloatArray:
+    """The elements' part of :func:`surface_params`, flat: per element its normal and
+    properties (:data:`SURFACE_FIXED`), then its moment's coefficients."""
     n, k = moments.shape[0], s.count
-    rows = np.column_stack([s.normal, s.specular, s.diffuse, s.drag_coefficient,
+    return np.column_stack([s.normal, s.specular, s.diffuse, s.drag_coefficient,
                             s.two_sided.astype(float), s.cylinder.astype(float),
-                            moments.transpose(1, 0, 2).reshape(k, 3 * n)])
-    return np.concatenate([[head, float(k), float(n), *fit], rows.ravel(), table])
+                            moments.transpose(1, 0, 2).reshape(k, 3 * n)]).ravel()
 
 
 def _same_elements(a: sf.Surfaces, b: sf.Surfaces) -> bool:
@@ -155,6 +162,9 @@ class _SurfaceLoads:
     jointed: Mapping[str, tuple[FloatArray, sf.Surfaces]]
     """Dynamic model: each part on a joint → (its CG at rest, its surfaces at rest)."""
     name: str = ""
+    rows: dict[int, tuple[FloatArray, FloatArray]] = field(default_factory=dict, repr=False,
+                                                           compare=False)
+    """The kernels' element rows (:func:`surface_rows`) by their first moments' array."""
 
     def _forces(self, s: sf.Surfaces, row: list[float], c_bl: FloatArray) -> FloatArray:
         raise NotImplementedError
@@ -196,10 +206,16 @@ class _SurfaceLoads:
         first moments where parts move without turning (:func:`moment_fit`); else (a part
         with surfaces turns) this model, on the Python path."""
         if span.static:
-            tau = 0.5 * (span.t0_s + span.t1_s) - span.step_start_s
-            s = self.structure.at(span.step_index, tau)
-            moments = (s.area_m2[:, None] * (s.centroid_m - np.asarray(span.cg_m, float)))
-            return _SegmentSurfaces(self, s, moments[None], (0.0, 1.0), span)
+            whole = span.piece_s or (span.t0_s, span.t1_s)
+            key = (span.step_index, whole[0] - span.step_start_s, whole[1] - span.step_start_s)
+            if key not in self.structure.fits:  # once per piece, for every surface model
+                tau = 0.5 * (span.t0_s + span.t1_s) - span.step_start_s
+                s = self.structure.at(span.step_index, tau)
+                moments = (s.area_m2[:, None] * (s.centroid_m - np.asarray(span.cg_m, float)))
+                self.structure.fits[key] = (s, moments[None], (0.0, 1.0))
+            elements, moments_now, fit_now = cast(
+                tuple[sf.Surfaces, FloatArray, tuple[float, float]], self.structure.fits[key])
+            return _SegmentSurfaces(self, elements, moments_now, fit_now, span)
         fit = piece_moment_fit(self.structure, span)
         if fit is None:
             return self
@@ -259,8 +275,13 @@ class _SegmentSurfaces:
         """The kernel over the segment's elements and its rows of the table."""
         code, head = self.model._kernel_code()
         table = self.model.table.packed(self.span.t0_s, self.span.t1_s)
-        return CompiledTorque(code, surface_params(
-            head, self.surfaces, self.moments, (self.span.step_start_s, *self.fit), table))
+        rows = self.model.rows.get(id(self.moments))
+        if rows is None or rows[0] is not self.moments:  # once per piece's elements
+            rows = self.model.rows[id(self.moments)] = (
+                self.moments, surface_rows(self.surfaces, self.moments))
+        return CompiledTorque(code, np.concatenate([
+            [head, float(self.surfaces.count), float(self.moments.shape[0]),
+             self.span.step_start_s, *self.fit], rows[1], table]))
 
 
 @dataclass
