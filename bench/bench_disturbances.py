@@ -235,9 +235,9 @@ def wired() -> None:
                 p = simulation.prepare(plan, model=model,  # type: ignore[arg-type]
                                        torques=torques, t_end_s=t_end, control=control,
                                        perturbation=perturbation)
-                t0 = time.perf_counter()
-                r = simulation.run(p)
-                return time.perf_counter() - t0, r.rhs_evaluations, len(r.segments_s)
+                t0 = time.process_time()  # this process's CPU: the other agents' load
+                r = simulation.run(p)  # inflates wall time by 2-5× on this machine
+                return time.process_time() - t0, r.rhs_evaluations, len(r.segments_s)
             gg = min(run(("gravity_gradient",), None) for _ in range(REPEATS))
             every = min(run(ALL_TORQUES, CONTROL) for _ in range(REPEATS))
             print(f"{model} {t_end / period:.2f} orbits, "
