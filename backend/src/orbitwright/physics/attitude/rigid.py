@@ -167,11 +167,14 @@ class _Piece:
     fit_a: float = 0.0  # step-local interval of the Chebyshev fit
     fit_b: float = 0.0
     coef: FloatArray | None = None  # (degree + 1, 12)
+    whole: tuple[float, float] | None = None
+    """The piece this one was split from (:meth:`split`; None: not split)."""
 
     def split(self, a: float, b: float) -> _Piece:
         """The part of this segment from ``a`` to ``b``."""
         return _Piece(a, b, self.step_index, self.step_start_s, self.kind, self.mass,
-                      self.inertia, self.h, self.cg, self.fit_a, self.fit_b, self.coef)
+                      self.inertia, self.h, self.cg, self.fit_a, self.fit_b, self.coef,
+                      self.whole or (self.t0, self.t1))
 
 
 @dataclass
@@ -540,29 +543,51 @@ class _Segment:
     jacobian = None
 
     def __init__(self, piece: _Piece, seq: ConstructionSequence | None, omega: float,
-                 models: Sequence[TorqueModel], compiled: bool = True) -> None:
+                 models: Sequence[TorqueModel], compiled: bool = True,
+                 scales: dict[int, FloatArray] | None = None) -> None:
+        """``scales``: the tolerance scales of static pieces already checked, by their inertia
+        (the pieces split from one at breakpoints share its tensor: checked once)."""
         self.piece = piece
         self.seq = seq
         self.omega = omega
         self.models = list(models)
         if piece.kind == "static":
             scale_inertia = piece.inertia
+        elif piece.kind == "fit" and piece.coef is not None:  # the interpolant (to 1e-13)
+            half = 0.5 * (piece.fit_b - piece.fit_a)
+            x = (piece.t0 - piece.step_start_s - piece.fit_a - half) / half
+            scale_inertia = np.asarray(np.polynomial.chebyshev.chebval(
+                x, piece.coef[:, :6]))[_I_INDEX].reshape(3, 3)
         else:
             assert seq is not None
             scale_inertia = seq.evaluate(piece.step_index,
                                          piece.t0 - piece.step_start_s).inertia_kg_m2[0]
-        _check_extent(scale_inertia,
-                      f"step {piece.step_index} at t = {piece.t0:.6g} s: the structure")
-        moments = np.linalg.eigvalsh(scale_inertia)
-        h_ref = omega * float(moments[2])
-        self.atol_scale = np.array([1.0, 1.0, 1.0, 1.0, h_ref, h_ref, h_ref])
+        known = None if scales is None or piece.kind != "static" else scales.get(
+            id(piece.inertia))
+        if known is None:
+            _check_extent(scale_inertia,
+                          f"step {piece.step_index} at t = {piece.t0:.6g} s: the structure")
+            moments = np.linalg.eigvalsh(scale_inertia)
+            h_ref = omega * float(moments[2])
+            known = np.array([1.0, 1.0, 1.0, 1.0, h_ref, h_ref, h_ref])
+            if scales is not None and piece.kind == "static":
+                scales[id(piece.inertia)] = known
+        self.atol_scale = known
         span = SegmentSpan(piece.t0, piece.t1, piece.step_index, piece.step_start_s,
-                           piece.kind == "static", piece.cg)
+                           piece.kind == "static", piece.cg, piece.whole)
         models = [mo.for_segment(span) if hasattr(mo, "for_segment") else mo
                   for mo in models]
         self.models = models
-        self.rhs = _make_rhs(piece, seq, omega, models)
         self.integrate = _compiled(piece, omega, models) if compiled else None
+        self._rhs: Callable[[float, FloatArray], FloatArray] | None = None
+
+    @property
+    def rhs(self) -> Callable[[float, FloatArray], FloatArray]:
+        """The Python right-hand side (built when first asked for: a compiled segment never
+        needs it)."""
+        if self._rhs is None:
+            self._rhs = _make_rhs(self.piece, self.seq, self.omega, self.models)
+        return self._rhs
 
     @staticmethod
     def enter(y: FloatArray) -> FloatArray:
@@ -626,7 +651,8 @@ class _Segment:
             jac = (0.5 * np.einsum("ni,nij,nj->n", wr, inertia, wr)
                    - 0.5 * omega**2 * np.einsum("ni,nij,nj->n", n, inertia, n) + potential)
         return segment_columns(t, piece.step_index, omega, q, c, wr, w, mass, inertia, h, hb,
-                               jac, cg, cgv, torques)
+                               jac, cg, cgv, torques,
+                               constant_inertia=piece.kind == "static" or seq is None)
 
 
 def _split_at_breakpoints(items: Sequence[_Piece | _Reset], models: Sequence[TorqueModel]
@@ -662,9 +688,11 @@ class _Run:
         self.y0 = y0
         self.omega = omega
         self.models = list(models)
+        self._scales: dict[int, FloatArray] = {}  # the items hold the tensors alive
 
     def segment(self, piece: _Piece) -> _Segment:
-        return _Segment(piece, self.seq, self.omega, self.models, self.compiled)
+        return _Segment(piece, self.seq, self.omega, self.models, self.compiled,
+                        self._scales)
 
     @staticmethod
     def extras() -> dict[str, Any]:

@@ -27,11 +27,10 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
-from typing import Literal
+from typing import Literal, cast
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy.optimize import brentq
 
 from orbitwright.physics import mass_properties as mp
 from orbitwright.physics.control import geomagnetic as control_laws
@@ -60,7 +59,7 @@ SURFACE_FIXED = 8
 r"""Floats per element before its moment's coefficients: unit normal or axis (3), ρ_s, ρ_d,
 C_D, two-sided (1/0), cylinder (1/0); then ``n`` × 3 Chebyshev coefficients of its first
 moment about the system CG, :math:`A_k(\mathbf c_k - \mathbf g)` (constant: ``n`` = 1)."""
-_FIT_SIZES = (16, 32)
+_FIT_SIZES = (8, 16, 32)
 _FIT_TOL = 1e-13
 CONTROL_HEAD = 6
 """Leading parameters of the control kernel: law (0 the paper's pitch law, 1 cross
@@ -69,15 +68,22 @@ _LAW_CODES = {"paper_pitch": 0.0, "cross_product": 1.0}
 
 
 def surface_params(head: float, s: sf.Surfaces, moments: FloatArray, fit: tuple[float, float,
-                   float], table: FloatArray) -> FloatArray:
+                   float], table: FloatArray, rows: FloatArray | None = None) -> FloatArray:
     """A surface kernel's parameters: the elements ``s`` (their normals and properties) with
     the Chebyshev coefficients ``moments (n, k, 3)`` of their first moments about the system
-    CG on the step-local interval ``fit`` = (step start, a, b), then the packed table."""
+    CG on the step-local interval ``fit`` = (step start, a, b), then the packed table;
+    ``rows``: :func:`surface_rows` of ``s`` and ``moments`` where already built."""
+    return np.concatenate([[head, float(s.count), float(moments.shape[0]), *fit],
+                           surface_rows(s, moments) if rows is None else rows, table])
+
+
+def surface_rows(s: sf.Surfaces, moments: FloatArray) -> FloatArray:
+    """The elements' part of :func:`surface_params`, flat: per element its normal and
+    properties (:data:`SURFACE_FIXED`), then its moment's coefficients."""
     n, k = moments.shape[0], s.count
-    rows = np.column_stack([s.normal, s.specular, s.diffuse, s.drag_coefficient,
+    return np.column_stack([s.normal, s.specular, s.diffuse, s.drag_coefficient,
                             s.two_sided.astype(float), s.cylinder.astype(float),
-                            moments.transpose(1, 0, 2).reshape(k, 3 * n)])
-    return np.concatenate([[head, float(k), float(n), *fit], rows.ravel(), table])
+                            moments.transpose(1, 0, 2).reshape(k, 3 * n)]).ravel()
 
 
 def _same_elements(a: sf.Surfaces, b: sf.Surfaces) -> bool:
@@ -123,6 +129,26 @@ def moment_fit(structure: StructureSurfaces, span: SegmentSpan
     return None
 
 
+def piece_moment_fit(structure: StructureSurfaces, span: SegmentSpan
+                     ) -> tuple[sf.Surfaces, FloatArray, tuple[float, float]] | None:
+    """:func:`moment_fit` over the integration piece the segment was cut from
+    (:attr:`~orbitwright.physics.torques.SegmentSpan.piece_s`; valid on every segment of it,
+    whose step-local times lie in its interval), fitted once per piece for every surface model
+    (``structure.fits``); over the segment alone where the piece's fit does not converge."""
+    whole = span.piece_s or (span.t0_s, span.t1_s)
+    spans = [span._replace(t0_s=whole[0], t1_s=whole[1])]
+    if whole != (span.t0_s, span.t1_s):
+        spans.append(span)
+    for sp in spans:
+        key = (sp.step_index, sp.t0_s - sp.step_start_s, sp.t1_s - sp.step_start_s)
+        if key not in structure.fits:
+            structure.fits[key] = moment_fit(structure, sp)
+        fit = structure.fits[key]
+        if fit is not None:
+            return fit  # type: ignore[return-value]
+    return None
+
+
 def _to_body(c_bl: FloatArray, v: list[float]) -> FloatArray:
     return np.asarray(c_bl @ np.array(v))
 
@@ -136,6 +162,9 @@ class _SurfaceLoads:
     jointed: Mapping[str, tuple[FloatArray, sf.Surfaces]]
     """Dynamic model: each part on a joint → (its CG at rest, its surfaces at rest)."""
     name: str = ""
+    rows: dict[int, tuple[FloatArray, FloatArray]] = field(default_factory=dict, repr=False,
+                                                           compare=False)
+    """The kernels' element rows (:func:`surface_rows`) by their first moments' array."""
 
     def _forces(self, s: sf.Surfaces, row: list[float], c_bl: FloatArray) -> FloatArray:
         raise NotImplementedError
@@ -177,11 +206,17 @@ class _SurfaceLoads:
         first moments where parts move without turning (:func:`moment_fit`); else (a part
         with surfaces turns) this model, on the Python path."""
         if span.static:
-            tau = 0.5 * (span.t0_s + span.t1_s) - span.step_start_s
-            s = self.structure.at(span.step_index, tau)
-            moments = (s.area_m2[:, None] * (s.centroid_m - np.asarray(span.cg_m, float)))
-            return _SegmentSurfaces(self, s, moments[None], (0.0, 1.0), span)
-        fit = moment_fit(self.structure, span)
+            whole = span.piece_s or (span.t0_s, span.t1_s)
+            key = (span.step_index, whole[0] - span.step_start_s, whole[1] - span.step_start_s)
+            if key not in self.structure.fits:  # once per piece, for every surface model
+                tau = 0.5 * (span.t0_s + span.t1_s) - span.step_start_s
+                s = self.structure.at(span.step_index, tau)
+                moments = (s.area_m2[:, None] * (s.centroid_m - np.asarray(span.cg_m, float)))
+                self.structure.fits[key] = (s, moments[None], (0.0, 1.0))
+            elements, moments_now, fit_now = cast(
+                tuple[sf.Surfaces, FloatArray, tuple[float, float]], self.structure.fits[key])
+            return _SegmentSurfaces(self, elements, moments_now, fit_now, span)
+        fit = piece_moment_fit(self.structure, span)
         if fit is None:
             return self
         return _SegmentSurfaces(self, fit[0], fit[1], fit[2], span)
@@ -240,8 +275,13 @@ class _SegmentSurfaces:
         """The kernel over the segment's elements and its rows of the table."""
         code, head = self.model._kernel_code()
         table = self.model.table.packed(self.span.t0_s, self.span.t1_s)
-        return CompiledTorque(code, surface_params(
-            head, self.surfaces, self.moments, (self.span.step_start_s, *self.fit), table))
+        rows = self.model.rows.get(id(self.moments))
+        if rows is None or rows[0] is not self.moments:  # once per piece's elements
+            rows = self.model.rows[id(self.moments)] = (
+                self.moments, surface_rows(self.surfaces, self.moments))
+        return CompiledTorque(code, np.concatenate([
+            [head, float(self.surfaces.count), float(self.moments.shape[0]),
+             self.span.step_start_s, *self.fit], rows[1], table]))
 
 
 @dataclass
@@ -364,9 +404,12 @@ class MagneticControl:
         if self.law not in ("paper_pitch", "cross_product"):
             raise ValueError(f"unknown control law {self.law!r}")
 
-    def _window_margin(self, t_s: float) -> float:
-        bx, _, bz = self.table.row(t_s)[4:7]
-        return abs(bx) - math.cos(self.window_rad) * math.hypot(bx, bz)
+    def _window_margin(self, t_s: ArrayLike) -> FloatArray:
+        r""":math:`|B_x| - \cos w\sqrt{B_x^2 + B_z^2}` at ``t_s`` ``(m,)``: ≥ 0 inside the
+        window."""
+        b = self.table.rows(t_s)[:, 4:7]
+        return np.asarray(np.abs(b[:, 0]) - math.cos(self.window_rad) * np.hypot(b[:, 0],
+                                                                                  b[:, 2]))
 
     def inside_window(self, t_s: ArrayLike) -> NDArray[np.bool_]:
         """Whether the paper law's window is open at ``t_s`` (class docstring); ``(m,)``."""
@@ -382,11 +425,18 @@ class MagneticControl:
             return np.zeros(0)
         if self._edges is None:
             grid = np.arange(self.table._n + 1) * self.table.dt_s
-            b = self.table.rows(grid)[:, 4:7]
-            g = np.abs(b[:, 0]) - math.cos(self.window_rad) * np.hypot(b[:, 0], b[:, 2])
+            g = self._window_margin(grid)
             flips = np.flatnonzero(np.sign(g[:-1]) * np.sign(g[1:]) < 0.0)
-            self._edges = np.array([brentq(self._window_margin, grid[i], grid[i + 1],
-                                           xtol=1e-9) for i in flips])
+            # every sign change bisected at once to 1e-9 s (vectorised: a Python root finder
+            # per edge cost as much as the integration of a short run)
+            lo, hi, g_lo = grid[flips], grid[flips + 1], g[flips]
+            for _ in range(max(1, math.ceil(math.log2(self.table.dt_s / 1e-9)))):
+                mid = 0.5 * (lo + hi)
+                g_mid = self._window_margin(mid)
+                left = np.sign(g_mid) == np.sign(g_lo)
+                lo, g_lo = np.where(left, mid, lo), np.where(left, g_mid, g_lo)
+                hi = np.where(left, hi, mid)
+            self._edges = 0.5 * (lo + hi)
         e = self._edges
         return np.asarray(e[(e > t0_s) & (e < t1_s)])
 
