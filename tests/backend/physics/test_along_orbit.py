@@ -7,6 +7,7 @@ from datetime import datetime
 import numpy as np
 import pytest
 from orbitwright.physics.environment import along_orbit as ao
+from orbitwright.physics.environment import atmosphere
 from orbitwright.physics.environment import earth_orientation as eo
 from orbitwright.physics.environment import sun as sun_mod
 
@@ -88,3 +89,20 @@ def test_a_bad_model_name_is_refused() -> None:
         ao.sample(ao.OrbitGeometry(1000e3), ao.Environment(JD, atmosphere="jacchia"), [0.0])
     with pytest.raises(ValueError, match="t_end_s"):
         ao.Table(ao.OrbitGeometry(1000e3), ao.Environment(JD), 0.0)
+
+
+def test_the_splined_density_holds_across_00_00_ut_where_nrlmsis_jumps() -> None:
+    """NRLMSIS (through pymsis) takes the day of the year as a whole number, so the density
+    jumps at 00:00 UT; the spline is fitted within each UT day, not through the jump."""
+    orbit = ao.OrbitGeometry(1000e3, 0.5, 1.0)
+    epoch = eo.julian_date(datetime(2025, 3, 20, 23, 0, 0))  # midnight an hour in
+    env = ao.Environment(epoch)
+    t = np.arange(1441) * 2.0 * orbit.period_s / 1440  # two orbits, 0.5° apart
+    full = ao.sample(orbit, env, t).density_kg_m3
+    strided = ao.sample(orbit, env, t, density_stride=ao.DENSITY_STRIDE).density_kg_m3
+    assert np.max(np.abs(strided / full - 1.0)) < 1e-4
+    # the jump is the model's: the same place 10 ms either side of 00:00 UT
+    jd = eo.julian_date(datetime(2025, 3, 21)) + np.array([-0.01, 0.01]) / 86400.0
+    r = np.array([[R_E + 1000e3, 0.0, 0.0]] * 2)
+    rho = atmosphere.density_kg_m3(jd, r, 150.0, 150.0, 15.0)
+    assert abs(rho[1] / rho[0] - 1.0) > 1e-3

@@ -27,7 +27,7 @@ from orbitwright.physics.environment.circular_orbit import (
     eci_to_lvlh_matrix,
     position_velocity_eci,
 )
-from orbitwright.physics.environment.earth_orientation import apply
+from orbitwright.physics.environment.earth_orientation import apply, datetime64_from_jd
 from orbitwright.physics.environment.sun import sun_position_eci
 from orbitwright.physics.orbit import CircularOrbit
 
@@ -112,13 +112,7 @@ def sample(orbit: OrbitGeometry, env: Environment, t_s: ArrayLike, density_strid
                                pole_longitude_rad=env.dipole_pole_longitude_rad,
                                b0_t=env.dipole_b0_t)
     if env.atmosphere == "nrlmsis":
-        pick = np.arange(t.shape[0])
-        if density_stride > 1 and t.shape[0] > 4 * density_stride:
-            pick = np.unique(np.append(pick[::density_stride], t.shape[0] - 1))
-        rho = atmosphere.density_kg_m3(jd[pick], r_eci[pick], env.f107_sfu, env.f107a_sfu,
-                                       env.ap, env.msis_version)
-        if pick.shape[0] < t.shape[0]:
-            rho = np.exp(CubicSpline(t[pick], np.log(rho))(t))
+        rho = _density(t, jd, r_eci, env, density_stride)
     elif env.atmosphere == "none":
         rho = np.zeros(t.shape[0])
     else:
@@ -147,6 +141,32 @@ DENSITY_STRIDE = density_stride(2.0 * math.pi / ROWS_PER_ORBIT)
 """A :class:`Table` evaluates NRLMSIS at every 8th row (4° of orbit) and splines the rest."""
 CHANNELS = 11
 """Values of a :class:`Table` row: sun (3), lit fraction, field (3), density, wind (3)."""
+def _density(t: FloatArray, jd: FloatArray, r_eci: FloatArray, env: Environment,
+             stride: int) -> FloatArray:
+    """NRLMSIS at ``t``, or at every ``stride``-th time of each UT day (and its last) with a
+    cubic spline of log ρ between (:func:`sample`).
+
+    The spline never crosses 00:00 UT: NRLMSIS takes the day of the year as a whole number
+    (pymsis passes the date's day), so its seasonal terms, and the density, jump there — by
+    0.6 % at 1000 km on 2025-03-21 (tests/backend/physics/test_along_orbit.py); a spline
+    through the jump would be off by that much on both sides of it.
+    """
+    n = t.shape[0]
+    day = datetime64_from_jd(jd).astype("datetime64[D]").astype(np.int64)
+    starts = np.concatenate([[0], np.flatnonzero(np.diff(day)) + 1])
+    ends = np.concatenate([starts[1:], [n]])
+    rho = np.empty(n)
+    for lo, hi in zip(starts.tolist(), ends.tolist(), strict=True):
+        pick = np.arange(lo, hi)
+        if stride > 1 and hi - lo > 4 * stride:
+            pick = np.unique(np.append(pick[::stride], hi - 1))
+        at = atmosphere.density_kg_m3(jd[pick], r_eci[pick], env.f107_sfu, env.f107a_sfu,
+                                      env.ap, env.msis_version)
+        rho[lo:hi] = (np.exp(CubicSpline(t[pick], np.log(at))(t[lo:hi]))
+                      if pick.shape[0] < hi - lo else at)
+    return rho
+
+
 LIT = 3
 """Column of the lit fraction."""
 HEADER = 4
