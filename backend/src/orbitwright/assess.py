@@ -216,7 +216,7 @@ def rows(plan: Plan, *, samples_per_step: int = analysis.DEFAULT_SAMPLES_PER_STE
     def margin_at(k: int, tau: float) -> float:
         # the margin of stability.assess (PHYSICS.md §3) and only it: Brent asks for it a few
         # dozen times per refined bracket, and the frequencies and limits are not needed
-        moments, _ = principal_axes(seq.evaluate(k, tau).inertia_kg_m2)
+        moments, _ = principal_axes(seq.inertia_at(k, tau))
         return float(stability.stability_margin(*stability.moment_of_inertia_ratios(moments))[0])
 
     def inertia_momentum(k: int, tau: NDArray[np.float64]

@@ -247,6 +247,56 @@ def test_rates_equal_central_finite_differences_of_inertia_and_momentum(
         np.testing.assert_allclose(conf.cg_velocity_m_s[1], fd_cg, rtol=0, atol=1e-9)
 
 
+def doubled_sequence() -> ConstructionSequence:
+    """Two parts of every kind of motion in one step, the kinds interleaved (evaluate batches
+    the parts of one kind together and must add them back in the step's order)."""
+    twin_turned = box(30.0, [-4.0, 1.0, -2.0], [1.0, 2.0, 1.0])
+    twin_moved = PointMass(15.0, v3(6.0, -5.0, 2.0))
+    twin_mast = Rod(12.0, v3(3.0, 3.0, -1.0), v3(3.0, 3.0, 1.0))
+    initial = base() | {"turned": TURNED, "moved": MOVED, "mast": MAST,
+                        "turned2": twin_turned, "moved2": twin_moved, "mast2": twin_mast}
+    acts = all_actions()
+    twins = (Move("moved2", np.array([[6.0, -5.0, 2.0], [6.0, -5.0, 9.0], [0.0, -5.0, 9.0]]),
+                  0.4),
+             Rotate("turned2", v3(0.0, 0.0, 1.0), v3(-1.0, 0.0, 0.0), -2.0, 0.05),
+             Extend("mast2", 0.5, 0.05))
+    order = (acts["move"], twins[1], acts["extend"], twins[0], acts["rotate"], twins[2])
+    return ConstructionSequence(initial, [Step("doubled", order)])  # type: ignore[arg-type]
+
+
+@pytest.mark.parametrize("tau", [0.0, 7.0, 20.0, 31.0, 44.0, 60.0])
+def test_several_parts_of_every_kind_in_one_step_equal_the_composite_of_the_parts(
+    tau: float,
+) -> None:
+    seq = doubled_sequence()
+    expected = composite(seq.bodies_at(0, tau).values())  # each part placed on its own
+    conf = seq.evaluate(0, [tau])
+    scale = np.abs(expected.inertia_kg_m2).max()
+    np.testing.assert_allclose(conf.cg_m[0], expected.cg_m, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(conf.inertia_kg_m2[0], expected.inertia_kg_m2, rtol=0,
+                               atol=1e-12 * scale)
+    # the inertia alone (what the worst margin's refinement asks for) is evaluate's, exactly
+    np.testing.assert_array_equal(seq.inertia_at(0, tau)[0], conf.inertia_kg_m2[0])
+
+
+def test_several_parts_of_every_kind_have_rates_equal_to_finite_differences() -> None:
+    seq = doubled_sequence()
+    dt = 1e-3
+    for tau in (7.0, 31.0):
+        conf = seq.evaluate(0, [tau - dt, tau, tau + dt])
+        fd_inertia = (conf.inertia_kg_m2[2] - conf.inertia_kg_m2[0]) / (2 * dt)
+        fd_h = (conf.relative_momentum_kg_m2_s[2] - conf.relative_momentum_kg_m2_s[0]) / (2 * dt)
+        rate, h_rate = conf.inertia_rate_kg_m2_s[1], conf.relative_momentum_rate_n_m[1]
+        np.testing.assert_allclose(rate, fd_inertia, rtol=0, atol=1e-6 * np.abs(rate).max())
+        np.testing.assert_allclose(h_rate, fd_h, rtol=0, atol=1e-6 * np.abs(h_rate).max())
+
+
+def test_inertia_at_many_instants_is_evaluates_bit_for_bit() -> None:
+    seq = doubled_sequence()
+    tau = np.linspace(0.0, 1.2 * seq.step_duration_s[0], 13)
+    np.testing.assert_array_equal(seq.inertia_at(0, tau), seq.evaluate(0, tau).inertia_kg_m2)
+
+
 def test_rotation_about_an_off_centre_pivot_has_a_changing_momentum() -> None:
     # the finite-difference test above must see a non-zero h' somewhere to mean anything
     conf = mixed_sequence(("rotate",)).evaluate(0, [20.0])

@@ -40,7 +40,7 @@ Motion models
 
 from __future__ import annotations
 
-from collections.abc import Iterator, Mapping, Sequence
+from collections.abc import Callable, Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -386,6 +386,105 @@ class _RotateMotion(_Motion):
         return self.body.rotated(rotation_matrix(self.u, alpha), self.pivot_m)
 
 
+# -- what moving parts add ---------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class _RateTerms:
+    r"""What each row of a batch of moving parts adds to the rates and to **h**:
+    :math:`m\dot{\mathbf{c}}`, :math:`m\ddot{\mathbf{c}}`, the rate of the second moment
+    :math:`\dot{\mathbf{J}} + m(2\,\mathbf{c}\cdot\dot{\mathbf{c}}\,E
+    - \dot{\mathbf{c}}\mathbf{c}^T - \mathbf{c}\dot{\mathbf{c}}^T)`, and the four parts of
+    **h** and its rate (:math:`m\mathbf{c}\times\dot{\mathbf{c}}`,
+    :math:`\mathbf{J}\boldsymbol\omega`, :math:`m\mathbf{c}\times\ddot{\mathbf{c}}`,
+    :math:`\dot{\mathbf{J}}\boldsymbol\omega`; PHYSICS.md §5)."""
+
+    first_rate: FloatArray
+    first_acc: FloatArray
+    second_rate: FloatArray
+    h_orbit: FloatArray
+    h_spin: FloatArray
+    h_rate_orbit: FloatArray
+    h_rate_spin: FloatArray
+
+
+@dataclass(frozen=True)
+class _Terms:
+    r"""What each row of a batch of moving parts (:meth:`_Motion.states`) adds to the sums of
+    :meth:`ConstructionSequence.evaluate`: :math:`m\mathbf{c}`, :math:`\mathbf{J}` and the
+    Steiner term :math:`m(|\mathbf{c}|^2E - \mathbf{c}\mathbf{c}^T)`; the rates when asked
+    for."""
+
+    first: FloatArray
+    inertia: FloatArray
+    steiner: FloatArray
+    rates: _RateTerms | None
+
+
+def _part_terms(s: PartState) -> _Terms:
+    """:class:`_Terms` of every row of ``s`` (with its rates when ``s`` has them), row by row
+    the same operations as for one part alone."""
+    m = s.mass_kg[:, None]
+    acc, jd = s.cg_acceleration_m_s2, s.inertia_rate_kg_m2_s
+    rates = None
+    if acc is not None and jd is not None:
+        cv = np.sum(s.cg_m * s.cg_velocity_m_s, axis=-1)
+        outer = s.cg_velocity_m_s[:, :, None] * s.cg_m[:, None, :]
+        rates = _RateTerms(
+            m * s.cg_velocity_m_s, m * acc,
+            jd + m[..., None] * (2.0 * cv[:, None, None] * _EYE - outer
+                                 - np.swapaxes(outer, -1, -2)),
+            m * _cross(s.cg_m, s.cg_velocity_m_s), _matvec(s.inertia_kg_m2, s.rate_rad_s),
+            m * _cross(s.cg_m, acc), _matvec(jd, s.rate_rad_s),
+        )
+    return _Terms(m * s.cg_m, s.inertia_kg_m2, parallel_axis(s.mass_kg, s.cg_m), rates)
+
+
+def _step_terms(motions: Sequence[_Motion], tau: FloatArray, rates: bool
+                ) -> list[tuple[_Terms, int]]:
+    """For each of a step's ``motions``, in order: the terms of its kind's batch at the times
+    ``tau`` (one :meth:`_Motion.states` call per kind) and its place ``j`` in the batch (its
+    rows are ``j n … (j + 1) n - 1``)."""
+    kinds: dict[type[_Motion], list[int]] = {}
+    for i, mo in enumerate(motions):
+        kinds.setdefault(type(mo), []).append(i)
+    n = tau.shape[0]
+    placed: dict[int, tuple[_Terms, int]] = {}
+    for kind, members in kinds.items():
+        which = np.repeat(np.arange(len(members), dtype=np.int64), n)
+        terms = _part_terms(kind.states([motions[i] for i in members], np.tile(tau, len(members)),
+                                        which, rates=rates))
+        for j, i in enumerate(members):
+            placed[i] = (terms, j)
+    return [placed[i] for i in range(len(motions))]
+
+
+@dataclass
+class _Rates:
+    """The running sums of the rates and of **h** over a step's moving parts."""
+
+    first_rate: FloatArray
+    first_acc: FloatArray
+    second_rate: FloatArray
+    h: FloatArray
+    h_rate: FloatArray
+
+    @classmethod
+    def zeros(cls, n: int) -> _Rates:
+        return cls(np.zeros((n, 3)), np.zeros((n, 3)), np.zeros((n, 3, 3)), np.zeros((n, 3)),
+                   np.zeros((n, 3)))
+
+    def add(self, t: _RateTerms, row: Callable[[FloatArray], FloatArray]) -> None:
+        """Add one part's rows of ``t`` (``row`` picks them), in the order of the sums."""
+        self.first_rate += row(t.first_rate)
+        self.first_acc += row(t.first_acc)
+        self.second_rate += row(t.second_rate)
+        self.h += row(t.h_orbit)
+        self.h += row(t.h_spin)
+        self.h_rate += row(t.h_rate_orbit)
+        self.h_rate += row(t.h_rate_spin)
+
+
 # -- configuration over time -----------------------------------------------------------------
 
 
@@ -457,6 +556,16 @@ def _sums(bodies: Sequence[Body], cache: dict[int, _Props] | None = None
     c = np.array([p[1] for p in props], dtype=float)
     j = np.array([p[2] for p in props], dtype=float)
     return float(m.sum()), (m[:, None] * c).sum(axis=0), j.sum(axis=0) + parallel_axis(m, c).sum(0)
+
+
+def _about_cg(mass: FloatArray, first: FloatArray, second: FloatArray
+              ) -> tuple[FloatArray, FloatArray]:
+    r"""The CG :math:`\mathbf{C} = \mathbf{F}/M` and the inertia about it,
+    :math:`\mathbf{S} - M(|\mathbf{C}|^2E - \mathbf{C}\mathbf{C}^T)` made exactly symmetric,
+    from the mass, first moment and second moment about the origin."""
+    cg = first / mass[:, None]
+    inertia = second - parallel_axis(mass, cg)
+    return cg, 0.5 * (inertia + np.swapaxes(inertia, -1, -2))
 
 
 def check_one_action_per_component(step_index: int, actions: Sequence[object]) -> None:
@@ -632,66 +741,72 @@ class ConstructionSequence:
         m, f, s = _sums(list(self.initial.values()), self._props)
         return self._assemble(
             np.zeros(1), np.full(1, -1, dtype=np.int64), np.full(1, m), np.tile(f, (1, 1)),
-            np.tile(s, (1, 1, 1)), [],
+            np.tile(s, (1, 1, 1)), None,
         )
 
     def evaluate(self, step_index: int, tau_s: ArrayLike) -> Configuration:
         """Composite mass properties at step-local times ``tau_s`` of one step."""
         p = self._prepared[step_index]
         tau = np.atleast_1d(np.asarray(tau_s, dtype=float))
+        mass, first, second, rates = self._moments(p, tau, rates=True)
+        return self._assemble(p.start_s + tau, np.full(tau.shape[0], step_index, dtype=np.int64),
+                              mass, first, second, rates)
+
+    def inertia_at(self, step_index: int, tau_s: ArrayLike) -> FloatArray:
+        r"""``evaluate(step_index, tau_s).inertia_kg_m2`` alone, bit for bit, without the
+        rates and **h**: the inertia about the instantaneous CG,
+        :math:`\mathbf{I} = \mathbf{S} - M(|\mathbf{C}|^2E - \mathbf{C}\mathbf{C}^T)` with
+        :math:`\mathbf{S}` the second moment about the origin (PHYSICS.md §5). What the
+        exact worst margin's Brent refinement asks for, one instant at a time."""
+        p = self._prepared[step_index]
+        tau = np.atleast_1d(np.asarray(tau_s, dtype=float))
+        mass, first, second, _ = self._moments(p, tau, rates=False)
+        return _about_cg(mass, first, second)[1]
+
+    @staticmethod
+    def _moments(p: _PreparedStep, tau: FloatArray, rates: bool
+                 ) -> tuple[FloatArray, FloatArray, FloatArray, _Rates | None]:
+        r"""Mass, first and second moments about the origin of step ``p`` at ``tau`` (and the
+        running sums of the rates when asked for).
+
+        The moving parts of one kind are evaluated together (:func:`_step_terms`), then added
+        to the sums part after part in the step's order, as one part at a time would be: the
+        same numbers, bit for bit, at a fraction of the cost for a single instant."""
         n = tau.shape[0]
-        states = [mo.state(tau) for mo in p.motions]
         mass = np.full(n, p.static_mass + sum(mo.body.mass_kg for mo in p.motions))
         first = np.tile(p.static_first, (n, 1))
         second = np.tile(p.static_second, (n, 1, 1))
-        for s in states:
-            first = first + s.mass_kg[:, None] * s.cg_m
-            second = second + s.inertia_kg_m2 + parallel_axis(s.mass_kg, s.cg_m)
-        return self._assemble(
-            p.start_s + tau, np.full(n, step_index, dtype=np.int64), mass, first, second, states
-        )
+        sums = _Rates.zeros(n) if rates and p.motions else None
+        for terms, j in _step_terms(p.motions, tau, rates):
+            def row(a: FloatArray, j: int = j) -> FloatArray:
+                return a if a.shape[0] == 1 else a[j * n:(j + 1) * n]
+            first = first + row(terms.first)
+            second = second + row(terms.inertia) + row(terms.steiner)
+            if sums is not None:
+                assert terms.rates is not None
+                sums.add(terms.rates, row)
+        return mass, first, second, sums
 
     @staticmethod
     def _assemble(
         t: FloatArray, idx: IntArray, mass: FloatArray, first: FloatArray, second: FloatArray,
-        states: Sequence[PartState],
+        rates: _Rates | None,
     ) -> Configuration:
         n = t.shape[0]
-        cg = first / mass[:, None]
-        inertia = second - parallel_axis(mass, cg)
-        inertia = 0.5 * (inertia + np.swapaxes(inertia, -1, -2))
-        first_rate = np.zeros((n, 3))
-        first_acc = np.zeros((n, 3))
-        second_rate = np.zeros((n, 3, 3))
-        h = np.zeros((n, 3))
-        h_rate = np.zeros((n, 3))
-        for s in states:
-            acc, jd = s.cg_acceleration_m_s2, s.inertia_rate_kg_m2_s
-            assert acc is not None and jd is not None  # evaluate() computes the rates
-            m = s.mass_kg[:, None]
-            first_rate += m * s.cg_velocity_m_s
-            first_acc += m * acc
-            cv = np.sum(s.cg_m * s.cg_velocity_m_s, axis=-1)
-            outer = s.cg_velocity_m_s[:, :, None] * s.cg_m[:, None, :]
-            second_rate += jd + m[..., None] * (
-                2.0 * cv[:, None, None] * _EYE - outer - np.swapaxes(outer, -1, -2)
-            )
-            h += m * _cross(s.cg_m, s.cg_velocity_m_s)
-            h += _matvec(s.inertia_kg_m2, s.rate_rad_s)
-            h_rate += m * _cross(s.cg_m, acc)
-            h_rate += _matvec(jd, s.rate_rad_s)
-        cg_v = first_rate / mass[:, None]
-        cg_a = first_acc / mass[:, None]
-        if states:
-            cvv = np.sum(cg * cg_v, axis=-1)
-            outer = cg_v[:, :, None] * cg[:, None, :]
-            inertia_rate = second_rate - mass[:, None, None] * (
-                2.0 * cvv[:, None, None] * _EYE - outer - np.swapaxes(outer, -1, -2)
-            )
-            h = h - mass[:, None] * _cross(cg, cg_v)
-            h_rate = h_rate - mass[:, None] * _cross(cg, cg_a)
-        else:
-            inertia_rate = second_rate
+        cg, inertia = _about_cg(mass, first, second)
+        if rates is None:
+            zero3 = np.zeros((n, 3))
+            return Configuration(t, idx, mass, cg, zero3, inertia, np.zeros((n, 3, 3)),
+                                 np.zeros((n, 3)), np.zeros((n, 3)))
+        cg_v = rates.first_rate / mass[:, None]
+        cg_a = rates.first_acc / mass[:, None]
+        cvv = np.sum(cg * cg_v, axis=-1)
+        outer = cg_v[:, :, None] * cg[:, None, :]
+        inertia_rate = rates.second_rate - mass[:, None, None] * (
+            2.0 * cvv[:, None, None] * _EYE - outer - np.swapaxes(outer, -1, -2)
+        )
+        h = rates.h - mass[:, None] * _cross(cg, cg_v)
+        h_rate = rates.h_rate - mass[:, None] * _cross(cg, cg_a)
         return Configuration(t, idx, mass, cg, cg_v, inertia, inertia_rate, h, h_rate)
 
     def sample(self, samples_per_step: int) -> Configuration:
@@ -751,9 +866,7 @@ class ConstructionSequence:
             # starts at +0 never is: a batch that does not turn adds nothing
             if np.any(st.rate_rad_s):
                 h[rows] += _matvec(st.inertia_kg_m2, st.rate_rad_s)
-        cg = first / mass[:, None]
-        inertia = second - parallel_axis(mass, cg)
-        inertia = 0.5 * (inertia + np.swapaxes(inertia, -1, -2))
+        cg, inertia = _about_cg(mass, first, second)
         cg_v = first_rate / mass[:, None]
         h = h - mass[:, None] * _cross(cg, cg_v)
         return mass, cg, cg_v, inertia, h
