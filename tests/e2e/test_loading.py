@@ -37,3 +37,30 @@ def test_the_verdicts_are_drawn_before_the_preset_list_the_openapi_document_and_
     expect(page.locator("#map-plot")).to_have_attribute("aria-busy", "false", timeout=180_000)
     expect(page.locator("#preset option")).not_to_have_count(1)
     expect(page.locator("#save")).to_be_enabled()
+
+
+def test_the_parts_forms_are_built_when_the_structure_is_opened_by_keyboard(
+        page: Page, dashboard: str) -> None:
+    # nothing of the collapsed structure at t = 0 is built before the first verdict; opening it
+    # (Enter on its summary) builds every part's form with the ids the editor always had
+    page.goto(f"{dashboard}/?preset=sps2000-c1-c2-c3", timeout=180_000)
+    expect(page.locator("#verdict-table tr[data-row]")).to_have_count(11, timeout=180_000)
+    summary = page.locator("#components > summary")
+    expect(summary).to_contain_text("11 components")
+    cards = page.locator('#components li[data-kind="component"]')
+    assert cards.count() == 0
+    summary.focus()
+    page.keyboard.press("Enter")
+    expect(cards).to_have_count(11)
+    mass = page.locator("#f-components_0_mass_kg")
+    expect(mass).to_be_visible()
+    before = mass.input_value()
+    mass.fill("-1")
+    mass.press("Enter")
+    expect(page.locator("#f-components_0_mass_kg-err")).not_to_have_text("")
+    page.keyboard.press("Control+z")
+    expect(page.locator("#f-components_0_mass_kg")).to_have_value(before)
+    # closed and opened again: the forms stay (one build per render of the plan)
+    summary.click()
+    summary.click()
+    expect(cards).to_have_count(11)

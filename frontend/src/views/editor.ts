@@ -28,7 +28,12 @@ const KINDS: ActionKind[] = ["add", "remove", "move", "extend", "rotate", "wait"
 
 export class Editor {
   private expanded = new Set<number>();
+  /** The structure at t = 0 is a collapsed section; its parts' forms are built when it is
+   * opened (or an error is shown in it), not before the first verdict. */
   private componentsOpen = false;
+  /** The editor column's scroll position, kept from its scroll events: render() puts it back
+   * without asking the page for it (a read of scrollTop forces a layout of the whole page). */
+  private scrollTop = 0;
   private localErrors = new Map<string, string>();
   /** The last spring constant typed for a joint coordinate (editor path), given back when the
    * planner unlocks it again. */
@@ -56,6 +61,8 @@ export class Editor {
       lastStiffness: this.lastStiffness,
     };
     this.watchPending();
+    const scroller = this.scroller();
+    scroller.addEventListener("scroll", () => { this.scrollTop = scroller.scrollTop; }, { passive: true });
     app.on((what) => {
       if (what === "structure" || what === "source") this.render();
       if (what === "plan") this.refreshHeads();
@@ -128,12 +135,15 @@ export class Editor {
 
   // -- rendering ----------------------------------------------------------------------------
 
+  /** The scrolling box: the editor column, which also holds panels of its own (the space
+   * environment); only this form's element is rebuilt. */
+  private scroller(): HTMLElement {
+    return this.root.closest<HTMLElement>(".editor") ?? this.root;
+  }
+
   render(): void {
-    const focused = document.activeElement?.id ?? null;
-    // the scrolling box is the editor column, which also holds panels of its own (the space
-    // environment): only this form's element is rebuilt
-    const scroller = this.root.closest<HTMLElement>(".editor") ?? this.root;
-    const scroll = scroller.scrollTop;
+    const active = document.activeElement;
+    const focused = active && this.root.contains(active) ? active.id : null;
     clear(this.root);
     const plan = this.app.plan;
     this.root.append(
@@ -145,7 +155,7 @@ export class Editor {
     );
     this.showAnalysis();
     this.showSelection(false);
-    scroller.scrollTop = scroll;
+    if (this.scrollTop > 0) this.scroller().scrollTop = this.scrollTop;
     if (focused) document.getElementById(focused)?.focus();
   }
 
@@ -169,15 +179,25 @@ export class Editor {
   private componentsSection(plan: Plan): HTMLElement {
     const shapeSel = h("select", { id: "new-component-shape", "aria-label": "shape of the new component" },
       ...SHAPES.map((s) => h("option", { value: s }, s)));
-    const list = h("ol", { class: "components" },
-      ...plan.components.map((c, i) => this.componentCard(c, i, plan.components.length)));
+    const list = h("ol", { class: "components" });
+    const fill = () => {
+      const cur = this.app.plan;
+      list.append(...cur.components.map((c, i) => this.componentCard(c, i, cur.components.length)));
+    };
+    if (this.componentsOpen) fill();
     const details = h("details", { class: "card", id: "components", open: this.componentsOpen },
       h("summary", {}, h("h2", { class: "inline" }, `Structure at t = 0 · ${plan.components.length} components`)),
       list,
       h("div", { class: "row" }, shapeSel,
         h("button", { type: "button", onclick: () => this.structural(addComponent(this.app.plan, shapeSel.value as Shape)) }, "Add component")),
     );
-    details.addEventListener("toggle", () => { this.componentsOpen = details.open; });
+    details.addEventListener("toggle", () => {
+      this.componentsOpen = details.open;
+      if (details.open && !list.hasChildNodes()) {
+        fill();
+        this.showErrors();
+      }
+    });
     return details;
   }
 
