@@ -2,9 +2,11 @@
 // `npm run dev` proxies /api to a backend on http://127.0.0.1:8000.
 import { defineConfig, type Plugin } from "vitest/config";
 
-/** A <link rel="modulepreload"> for Plotly's chunk in index.html: the browser fetches and
- * compiles it beside the first requests, and src/plotly.ts runs it after the first verdict
- * (a dynamic import alone would fetch it only then). */
+/** A <link rel="prefetch"> for Plotly's chunk in index.html: the browser fetches it into its
+ * cache beside the first requests, and src/plotly.ts imports it after the first verdict (a
+ * dynamic import alone would fetch it only then). Not "modulepreload": that also compiles the
+ * 1 MB chunk on the main thread before the page's own script runs (0.4-1 s at CPU ×4, on the
+ * first verdict's path; bench/bench_frontend.py). */
 function preloadPlotly(): Plugin {
   return {
     name: "orbitwright-preload-plotly",
@@ -12,7 +14,7 @@ function preloadPlotly(): Plugin {
       order: "post",
       handler(_html, ctx) {
         const chunk = Object.values(ctx.bundle ?? {}).find((c) => c.type === "chunk" && c.name.startsWith("plotly"));
-        return chunk ? [{ tag: "link", attrs: { rel: "modulepreload", crossorigin: "", href: `/${chunk.fileName}` }, injectTo: "head" }] : [];
+        return chunk ? [{ tag: "link", attrs: { rel: "prefetch", crossorigin: "", href: `/${chunk.fileName}` }, injectTo: "head" }] : [];
       },
     },
   };
