@@ -60,7 +60,16 @@ beforeEach(() => {
   app = new App(withMast());
   app.load(withMast(), { kind: "new", name: null, id: null, version: null, savedPlan: null });
   new Editor(document.getElementById("editor")!, app);
+  openStructure();
 });
+
+/** Open the collapsed structure at t = 0, as a planner's click or Enter on its summary does:
+ * its parts' forms are built then. */
+function openStructure(): void {
+  const details = document.getElementById("components") as HTMLDetailsElement;
+  details.open = true;
+  details.dispatchEvent(new Event("toggle"));
+}
 
 afterEach(() => {
   vi.restoreAllMocks();
@@ -68,6 +77,17 @@ afterEach(() => {
 });
 
 describe("field components", () => {
+  it("the structure's forms are built when it is opened, once", () => {
+    document.body.innerHTML = "<aside id=editor></aside>";
+    new Editor(document.getElementById("editor")!, app);
+    expect(document.getElementById("f-components_0_mass_kg")).toBeNull();
+    expect(document.querySelector("#components summary")?.textContent).toContain("3 components");
+    openStructure();
+    openStructure();
+    expect(document.querySelectorAll('#components li[data-kind="component"]').length).toBe(3);
+    expect(input("f-components_0_mass_kg").value).toBe("1000");
+  });
+
   it("a number is committed at its path, with an undo step", () => {
     type("f-components_0_mass_kg", " 1200 ");
     expect(app.plan.components[0].mass_kg).toBe(1200);
