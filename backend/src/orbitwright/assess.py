@@ -49,10 +49,11 @@ import orjson
 from numpy.typing import NDArray
 
 from orbitwright import analysis, disturbance_steps, simulation
-from orbitwright.physics import criteria, stability
-from orbitwright.physics.construction import SequenceError
+from orbitwright.physics import criteria, criteria_history, stability
+from orbitwright.physics.construction import ConstructionSequence, SequenceError
 from orbitwright.physics.mass_properties import principal_axes
 from orbitwright.physics.rotations import dcm_from_euler321
+from orbitwright.plan import convert
 from orbitwright.plan.schema import (
     AddAction,
     ExtendAction,
@@ -78,6 +79,29 @@ def control_of(plan: Plan) -> simulation.Control | None:
                               c.window_deg)
 
 
+TORQUE_NAMES = {"gravity_gradient": "gravity gradient", "solar_pressure": "solar pressure",
+                "aerodynamic": "drag", "magnetic_residual": "residual magnetism"}
+"""How the evidence names the torques of a run."""
+
+
+def torques_of(plan: Plan) -> tuple[str, ...]:
+    """The torques the assessment and the advice simulate: gravity gradient and, when the plan
+    has an ``environment``, every disturbance of paper Table 1 the plan states — solar
+    pressure and drag where a part has a surface (``plan.convert.part_surfaces``; drag only
+    with an atmosphere), the residual dipole's M × B when it is not zero."""
+    names = ["gravity_gradient"]
+    env = plan.environment
+    if env is None:
+        return tuple(names)
+    if convert.part_surfaces(plan):
+        names.append("solar_pressure")
+        if env.atmosphere.model != "none":
+            names.append("aerodynamic")
+    if any(v != 0.0 for v in env.residual_dipole_A_m2):
+        names.append("magnetic_residual")
+    return tuple(names)
+
+
 def limits(plan: Plan) -> criteria.Limits:
     """The plan's limits, or the defaults."""
     if plan.limits is None:
@@ -96,10 +120,10 @@ def store_key(digest: str) -> str:
     return f"assessment-{digest}"
 
 
-def _history(a: analysis.PlanAnalysis) -> criteria.History:
+def _history(a: analysis.PlanAnalysis) -> criteria_history.History:
     c = a.configuration
-    return criteria.History(c.t_s, c.step_index, c.inertia_kg_m2, c.relative_momentum_kg_m2_s,
-                            a.assessment)
+    return criteria_history.History(c.t_s, c.step_index, c.inertia_kg_m2,
+                                    c.relative_momentum_kg_m2_s, a.assessment)
 
 
 def motion_steps(plan: Plan) -> list[int]:
@@ -138,7 +162,7 @@ def damped_joints(plan: Plan) -> int:
     return n
 
 
-def reading(p: simulation.Prepared, r: simulation.Result) -> criteria.Simulated:
+def reading(p: simulation.Prepared, r: simulation.Result) -> criteria_history.Simulated:
     """What the rows read of a simulation: the axis deviation and the deviation of the
     principal axes (the motion about the new axes)."""
     _, axes = principal_axes(r.inertia_kg_m2)
@@ -146,16 +170,17 @@ def reading(p: simulation.Prepared, r: simulation.Result) -> criteria.Simulated:
     principal_dev = np.arccos(np.clip(np.min(np.diagonal(c_pl, axis1=-2, axis2=-1), axis=-1),
                                       -1.0, 1.0))
     pert = p.perturbation
-    how = (f"{p.model} model, {p.t_end_s / p.period_s:.3g} orbits"
+    how = (f"{p.model} model, {p.t_end_s / p.period_s:.3g} orbits, torques: "
+           + ", ".join(TORQUE_NAMES.get(n, n) for n in p.torques)
            + ("" if pert is None else f", perturbed {pert.angle_deg:g}° / "
               f"{pert.rate_deg_s:g} deg/s, seed {pert.seed}")
            + ("" if p.control is None else f", {p.control.law} magnetic control ≤ "
               f"{p.control.dipole_limit_A_m2:.4g} A·m²"))
-    return criteria.Simulated(r.t_s, r.step_index, r.axis_deviation_rad, principal_dev, how)
+    return criteria_history.Simulated(r.t_s, r.step_index, r.axis_deviation_rad, principal_dev, how)
 
 
-def _initial_window(sim: criteria.Simulated, r: simulation.Result, period_s: float
-                    ) -> criteria.Simulated | None:
+def _initial_window(sim: criteria_history.Simulated, r: simulation.Result, period_s: float
+                    ) -> criteria_history.Simulated | None:
     """The part of the simulation in which the structure is still the one of t = 0 (what
     judges the initial offset and rate), when it lasts at least an orbit."""
     j0 = r.inertia_kg_m2[0]
@@ -163,7 +188,7 @@ def _initial_window(sim: criteria.Simulated, r: simulation.Result, period_s: flo
     n = int(np.argmin(same)) if not np.all(same) else len(same)
     if n == 0 or r.t_s[n - 1] < period_s:
         return None
-    return criteria.Simulated(sim.t_s[:n], sim.step_index[:n], sim.axis_deviation_rad[:n],
+    return criteria_history.Simulated(sim.t_s[:n], sim.step_index[:n], sim.axis_deviation_rad[:n],
                               sim.principal_deviation_rad[:n], sim.description)
 
 
@@ -185,7 +210,7 @@ def verdict_table(plan: Plan, *, samples_per_step: int = analysis.DEFAULT_SAMPLE
 
 
 def _joint_rows_source(plan: Plan, simulated: Run | None, dynamic: Run | None,
-                       unsimulated: str | None) -> tuple[criteria.Simulated | None, str]:
+                       unsimulated: str | None) -> tuple[criteria_history.Simulated | None, str]:
     """What rows 4-6 and 8 read: the dynamic model's run when the plan has compliant joints
     (the kinematic model holds them rigid: it would judge the plan without its springs and
     dampers), else the kinematic run; and, when there is none, what would judge them."""
@@ -224,7 +249,7 @@ def rows(plan: Plan, *, samples_per_step: int = analysis.DEFAULT_SAMPLES_PER_STE
         c = seq.evaluate(k, tau)
         return c.inertia_kg_m2, c.relative_momentum_kg_m2_s
 
-    worst = criteria.exact_worst_margin(margin_at, h, seq.step_duration_s, seq.step_start_s)
+    worst = criteria_history.exact_worst_margin(margin_at, h, seq.step_duration_s, seq.step_start_s)
     angles = np.radians(plan.initial_attitude.angles_deg)
     rates = np.radians(plan.initial_attitude.rates_deg_s)
     initial = None
@@ -240,23 +265,49 @@ def rows(plan: Plan, *, samples_per_step: int = analysis.DEFAULT_SAMPLES_PER_STE
         criteria.product_of_inertia(h, lim, sim, pending),
         criteria.speed_of_change(h, motion_steps(plan), lim, sim, pending),
         criteria.local_momentum(
-            criteria.base_rotation_rad(inertia_momentum, h, seq.step_start_s), lim),
+            criteria_history.base_rotation_rad(inertia_momentum, h, seq.step_start_s), lim),
         criteria.energy_dissipation(damped_joints(plan), lim,
                                     sim if dynamic is not None else None, pending),
         criteria.kelvin_tait_chetaev(h),
-        _disturbance(plan, simulated is not None),
-        criteria.forced_resonance(h, lim),
+        _disturbance(plan, lim, None if simulated is None else reading(*simulated)),
+        criteria.forced_resonance(h, lim, *_forcing(simulated), rate_rad_s=rate),
     ]
 
 
-def _disturbance(plan: Plan, assessing: bool) -> criteria.Row:
+def worst_disturbance(plan: Plan) -> tuple[float, float]:
+    """The largest ratio of a disturbance to the GG restoring torque over the plan's
+    configurations (paper Table 1; above 1 Table 2's row 9 requires control) and the dipole
+    the paper's law needs to cancel the pitch disturbance there (eq. 29), from
+    :func:`orbitwright.disturbance_steps.step_tables` (the plan has an environment)."""
+    tables = disturbance_steps.step_tables(plan)
+    ratio = [max(st.table.ratio_to_gravity_gradient.values(), default=0.0) for st in tables]
+    i = int(np.argmax(ratio))
+    return float(ratio[i]), float(tables[i].table.paper_law_dipole_a_m2)
+
+
+def _forcing(simulated: Run | None) -> tuple[criteria_history.Simulated | None, str | None]:
+    """The simulation and the names of its orbit-rate disturbances (None: it has none), for
+    the forced-resonance row."""
+    if simulated is None:
+        return None, None
+    on = [TORQUE_NAMES.get(n, n) for n in simulated[0].torques if n != "gravity_gradient"]
+    if simulated[0].control is not None:
+        on.append(f"{simulated[0].control.law} magnetic control")
+    return (reading(*simulated), ", ".join(on)) if on else (None, None)
+
+
+def _disturbance(plan: Plan, lim: criteria.Limits, sim: criteria_history.Simulated | None
+                 ) -> criteria.Row:
     """Row 9 from the paper's Table 1 at t = 0 and the end of every step
-    (:func:`orbitwright.disturbance_steps.step_tables`): computed in the assessment only (it
-    takes seconds for a large structure; ``/analyze`` answers every edit)."""
+    (:func:`orbitwright.disturbance_steps.step_tables`: is control required?) and the
+    assessment's simulation with the plan's disturbances and control on (``sim``: does the
+    attitude hold?); computed in the assessment only (the table takes seconds for a large
+    structure; ``/analyze`` answers every edit)."""
     if plan.environment is None:
         return criteria.disturbance(None)
-    if not assessing:
-        return criteria.disturbance("the disturbance table is computed by the assessment "
+    if sim is None:
+        return criteria.disturbance("the disturbance table and the simulation with the "
+                                    "disturbances on are computed by the assessment "
                                     "(POST /api/v1/assess)")
     try:
         tables = disturbance_steps.step_tables(plan)
@@ -266,7 +317,8 @@ def _disturbance(plan: Plan, assessing: bool) -> criteria.Row:
                       for st in tables])
     return criteria.disturbance_row(
         np.array([st.step_index for st in tables]), np.array([st.t_s for st in tables]), ratio,
-        np.array([st.table.paper_law_dipole_a_m2 for st in tables]), disturbance_steps.SCOPE)
+        np.array([st.table.paper_law_dipole_a_m2 for st in tables]), disturbance_steps.SCOPE,
+        lim, sim, plan.environment.control is not None)
 
 
 def analyze_fields(plan: Plan, result: analysis.PlanAnalysis,
@@ -306,21 +358,53 @@ class Runs:
         return self.kinematic.plan
 
 
+SETTLE_ORBITS = 2.0
+"""Orbits the assessment simulates after the plan's last step."""
+MAX_SETTLE_ORBITS = 200.0
+"""Longest settling the assessment simulates for the forced response to build up."""
+
+
+def settle_s(plan: Plan, seq: ConstructionSequence, torques: tuple[str, ...]) -> float:
+    """How long the assessment simulates after the last step: :data:`SETTLE_ORBITS`, and with
+    orbit-rate disturbances on (solar pressure, drag, residual magnetism) at least the time
+    their forced pitch response takes to build up on the final structure
+    (:func:`orbitwright.physics.criteria.resonance_build_up_s`, paper eq. 26), at most
+    :data:`MAX_SETTLE_ORBITS`."""
+    orbit = convert.orbit(plan.orbit)
+    settle = SETTLE_ORBITS * orbit.period_s
+    if set(torques) == {"gravity_gradient"}:
+        return settle
+    last = len(seq.step_duration_s) - 1
+    inertia = (seq.initial_configuration() if last < 0
+               else seq.evaluate(last, float(seq.step_duration_s[last]))).inertia_kg_m2
+    moments, _ = principal_axes(np.asarray(inertia, dtype=float).reshape(3, 3))
+    k_pitch = float(stability.moment_of_inertia_ratios(moments)[1])
+    build = criteria.resonance_build_up_s(k_pitch, orbit.rate_rad_s)
+    return min(max(settle, build * 1.05), MAX_SETTLE_ORBITS * orbit.period_s)
+
+
 def prepared(plan: Plan) -> Runs:
     """The simulations the dynamic rows need: the kinematic model to the end of the plan plus
-    two orbits, from the plan's initial state offset by :data:`PERTURBATION`, and the dynamic
-    model the same way when the plan has compliant joints (:func:`compliant_joints`). A
+    :func:`settle_s` (two orbits, longer with disturbances on), with the torques of
+    :func:`torques_of`, from the plan's initial state offset by :data:`PERTURBATION`, and
+    the dynamic model the same way when the plan has compliant joints (:func:`compliant_joints`). A
     dynamic model that refuses the plan (a motion it cannot drive, past its limits) leaves
     the rows it would judge not yet judged, saying why (:attr:`Runs.unsimulated`).
 
     Raises what :func:`orbitwright.simulation.prepare` raises for the kinematic model."""
     control = control_of(plan)
-    kin = simulation.prepare(plan, model=MODEL, perturbation=PERTURBATION, control=control)
+    torques = torques_of(plan)
+    seq = convert.sequence(plan)
+    t_end = seq.t_end_s + settle_s(plan, seq, torques)
+    kin = simulation.prepare(plan, model=MODEL, torques=torques, t_end_s=t_end, sequence=seq,
+                             perturbation=PERTURBATION, control=control)
     if compliant_joints(plan) == 0:
         return Runs(kin)
     try:
-        dyn = simulation.prepare(plan, model="dynamic", perturbation=PERTURBATION,
-                                 control=control)
+        dyn = simulation.prepare(plan, model="dynamic", torques=torques,
+                                 t_end_s=convert.multibody_sequence(plan).t_end_s
+                                 + settle_s(plan, seq, torques),
+                                 perturbation=PERTURBATION, control=control)
     except (simulation.LimitError, SequenceError) as exc:
         return Runs(kin, None, getattr(exc, "message", str(exc)))
     return Runs(kin, dyn)

@@ -22,13 +22,18 @@ region, which energy dissipation destabilises - PHYSICS.md §3), ``fail``.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any, Literal
 
 import numpy as np
 from numpy.typing import NDArray
 
+from orbitwright.physics.criteria_history import (
+    History,
+    Simulated,
+    at,
+    pitch_inertia_changes,
+)
 from orbitwright.physics.rotations import dcm_from_euler321, euler321_from_dcm
 from orbitwright.physics.stability import (
     OFFSET_LIMIT_DEG,
@@ -324,41 +329,6 @@ def combine(statuses: list[RowStatus]) -> RowStatus:
     return max(statuses, key=lambda s: _ORDER[s], default="not_judged")
 
 
-@dataclass(frozen=True)
-class _Timeline:
-    """Sample times (s) and the step each sample lies in (-1: the structure at t = 0): what a
-    construction history and a simulation of it have in common."""
-
-    t_s: NDArray[np.float64]
-    step_index: NDArray[np.int64]
-
-
-@dataclass(frozen=True)
-class History(_Timeline):
-    """What the rows read of a sampled construction history (SI, radians)."""
-
-    inertia_kg_m2: NDArray[np.float64]
-    relative_momentum_kg_m2_s: NDArray[np.float64]
-    assessment: Assessment
-
-
-@dataclass(frozen=True)
-class Simulated(_Timeline):
-    """What the rows read of a simulation of the plan (perturbed; the model is in
-    ``description``)."""
-
-    axis_deviation_rad: NDArray[np.float64]
-    principal_deviation_rad: NDArray[np.float64]
-    """Largest angle between a principal axis and the LVLH axis of its name (the motion about
-    the new principal axes, Table 2 row 5)."""
-    description: str
-    """How it was run, for the sentences (model, perturbation, length)."""
-
-
-def _at(h: History, i: int) -> tuple[int, float]:
-    return int(h.step_index[i]), float(h.t_s[i])
-
-
 def mass_distribution(h: History, worst_margin: float, worst_step: int, worst_t_s: float,
                       lim: Limits) -> Row:
     """Row 1: the exact worst stability margin (:func:`exact_worst_margin`) against
@@ -377,55 +347,13 @@ def mass_distribution(h: History, worst_margin: float, worst_step: int, worst_t_
         status, why = "warn", ("the MOIR enters the DeBra-Delp region, stable only without "
                                "energy dissipation (paper §III.E asks for a damper).")
         i = int(np.argmax(dd))
-        worst_step, worst_t_s = _at(h, i)
+        worst_step, worst_t_s = at(h, i)
     else:
         status, why = "pass", (f"the MOIR stays in the Lagrange region; worst margin "
                                f"{worst_margin:.6g} (min of k_pitch, k_yaw), found exactly.")
     return Row("mass_distribution", 1, "MOIR stays in the stable region", status,
                worst_margin, lim.margin, "inertia ratio", worst_step, worst_t_s, "static",
                why, "paper §II.A, Figs. 2-3, Table 2 row 1")
-
-
-def exact_worst_margin(margin_at: Callable[[int, float], float], h: History,
-                       durations_s: NDArray[np.float64], starts_s: NDArray[np.float64]
-                       ) -> tuple[float, int, float]:
-    """The smallest stability margin over the history, independent of the sampling.
-
-    Every local minimum of the sampled margin within a step (a sample no higher than its
-    neighbours) brackets a minimum of the smooth margin between those neighbours; it is
-    refined by bounded Brent (``scipy.optimize.minimize_scalar``) on ``margin_at(step,
-    tau_s)``. A bracket is refined only when the minimum could lie there: when its sample less
-    the larger step to a neighbour is below the best margin found so far (between two samples a
-    smooth margin dips below them by less than that). Returns ``(margin, step, t_s)``.
-    """
-    from scipy.optimize import minimize_scalar
-
-    m = h.assessment.margin
-    best = int(np.argmin(m))
-    out = (float(m[best]), int(h.step_index[best]), float(h.t_s[best]))
-    candidates: list[tuple[float, int, float, float]] = []
-    for k in np.unique(h.step_index[h.step_index >= 0]).tolist():
-        sel = np.flatnonzero(h.step_index == k)
-        ms = m[sel]
-        if len(sel) < 3 or durations_s[k] <= 0.0 or float(np.ptp(ms)) == 0.0:
-            continue  # nothing in the step changes the margin: its samples are exact
-        tau = h.t_s[sel] - starts_s[k]
-        for j in range(len(sel)):
-            left = ms[j - 1] if j > 0 else np.inf
-            right = ms[j + 1] if j + 1 < len(sel) else np.inf
-            if not (ms[j] <= left and ms[j] <= right and (ms[j] < left or ms[j] < right)):
-                continue  # not a local minimum (a plateau is refined at its ends)
-            rise = max(d for d in (left - ms[j], right - ms[j]) if np.isfinite(d))
-            candidates.append((float(ms[j] - rise), k, float(tau[max(j - 1, 0)]),
-                               float(tau[min(j + 1, len(sel) - 1)])))
-    for low, k, a, b in sorted(candidates):
-        if low >= out[0]:
-            break
-        res = minimize_scalar(lambda x, k=k: margin_at(k, float(x)), bounds=(a, b),
-                              method="bounded", options={"xatol": 1e-9 * float(durations_s[k])})
-        if float(res.fun) < out[0]:
-            out = (float(res.fun), k, float(starts_s[k] + float(res.x)))
-    return out
 
 
 def _energy_context(assessment: Assessment, angles_rad: NDArray[np.float64],
@@ -571,18 +499,6 @@ def _excursion(sim: Simulated, lim: Limits, mask: NDArray[np.bool_] | None = Non
     return status, v, int(sim.step_index[i]), float(sim.t_s[i])
 
 
-def pitch_inertia_changes(h: History) -> dict[int, float]:
-    """ΔI of every step: the relative change of the pitch moment (about the orbit normal)
-    from its start to its end, ``I_y(end)/I_y(start) - 1`` (paper §III.B; PHYSICS.md §5: a
-    shrinking inertia turns faster than the orbit, a forward drift)."""
-    iy = h.assessment.principal_moments_kg_m2[:, 1]
-    out: dict[int, float] = {}
-    for k in np.unique(h.step_index[h.step_index >= 0]).tolist():
-        sel = np.flatnonzero(h.step_index == k)
-        out[k] = float(iy[sel[-1]] / iy[sel[0]] - 1.0)
-    return out
-
-
 DELTA_I_BAND = 1e-9
 """Relative ΔI below which a step counts as not changing the pitch inertia (round-off)."""
 
@@ -623,7 +539,7 @@ def product_of_inertia(h: History, lim: Limits, sim: Simulated | None,
     off = np.degrees(np.max(np.abs(h.assessment.principal_axis_offset_rad), axis=-1))
     i = int(np.argmax(off))
     shift = float(off[i])
-    step, t = _at(h, i)
+    step, t = at(h, i)
     static_fail = shift > lim.principal_axis_shift_deg
     cite = "paper §III.C, Table 2 row 5"
     title = "Product of inertia: principal-axis shift within the limit"
@@ -661,32 +577,6 @@ def speed_of_change(h: History, motion_steps: list[int], lim: Limits,
                f"during the motion steps the attitude leaves LVLH by at most {v:.1f}° (worst "
                f"step {k}; limit {lim.excursion_deg:g}°); a faster motion gives a larger "
                "deviation.", cite)
-
-
-Evaluate = Callable[[int, NDArray[np.float64]], tuple[NDArray[np.float64], NDArray[np.float64]]]
-"""``(step, tau_s) -> (inertia (n, 3, 3), relative momentum h (n, 3))`` at step-local times."""
-
-
-def base_rotation_rad(evaluate: Evaluate, h: History, starts_s: NDArray[np.float64]
-                      ) -> NDArray[np.float64]:
-    r"""Per step, the rotation the base body takes to keep the total angular momentum
-    (paper Fig. 13, no external torque over the motion):
-    :math:`\Delta\boldsymbol\theta = -\int \mathbf I^{-1}\mathbf h\,dt`, by the midpoint
-    rule on the step's sampled intervals (exact for a constant :math:`\mathbf I^{-1}\mathbf h`:
-    a slew at constant rate; a midpoint never falls on the instant a motion stops, where
-    :math:`\mathbf h` jumps to zero). Returns ``(steps, 3)``."""
-    steps = np.unique(h.step_index[h.step_index >= 0])
-    size = int(steps.max()) + 1 if steps.size else 0
-    out = np.zeros((size, 3))
-    for k in steps.tolist():
-        sel = np.flatnonzero(h.step_index == k)
-        if len(sel) < 2 or not np.any(h.relative_momentum_kg_m2_s[sel]):
-            continue
-        tau = h.t_s[sel] - starts_s[k]
-        inertia, mom = evaluate(k, 0.5 * (tau[1:] + tau[:-1]))
-        rate = -np.linalg.solve(inertia, mom[..., None])[..., 0]
-        out[k] = np.sum(rate * np.diff(tau)[:, None], axis=0)
-    return out
 
 
 def local_momentum(rotation_rad: NDArray[np.float64], lim: Limits) -> Row:
@@ -748,14 +638,14 @@ def kelvin_tait_chetaev(h: History) -> Row:
         return Row("ktc_warning", 8, title, "pass", 0.0, 0.0, "instants in DeBra-Delp", None,
                    None, "static", "the MOIR never enters the DeBra-Delp region.", cite)
     i = int(np.argmax(dd))
-    step, t = _at(h, i)
+    step, t = at(h, i)
     return Row("ktc_warning", 8, title, "warn", float(np.count_nonzero(dd)), 0.0,
                "instants in DeBra-Delp", step, t, "static",
                "the MOIR enters the DeBra-Delp region: stable only without energy dissipation; "
                "any damper (as the paper asks for) makes it slowly unstable.", cite)
 
 
-DISTURBANCE_TITLE = "Disturbance below the gravity-gradient torque"
+DISTURBANCE_TITLE = "Disturbance below the gravity-gradient torque, or control applied"
 DISTURBANCE_CITE = "paper §IV, Table 1, Table 2 row 9"
 
 
@@ -771,42 +661,97 @@ def disturbance(source: str | None) -> Row:
 
 def disturbance_row(step_index: NDArray[np.int64], t_s: NDArray[np.float64],
                     ratio: NDArray[np.float64], dipole_a_m2: NDArray[np.float64],
-                    scope: str) -> Row:
+                    scope: str, lim: Limits, sim: Simulated, controlled: bool) -> Row:
     """Row 9 judged (paper Table 2: "control torque must be applied when the disturbance
-    exceeds GG"): ``ratio`` per configuration (t = 0 and the end of each step: the largest of
-    ``table1.DisturbanceTable.ratio_to_gravity_gradient``); *fail* (control required) where
-    any ratio exceeds 1, with the
-    dipole the paper's law (eq. 29) needs there; *pass* otherwise."""
+    exceeds GG"). ``ratio`` per configuration (t = 0 and the end of each step: the largest of
+    ``table1.DisturbanceTable.ratio_to_gravity_gradient``) says whether control is required;
+    ``sim`` is the plan simulated with its disturbances on (and its control, ``controlled``:
+    the plan states one), which says whether the attitude holds.
+
+    - a ratio above 1 without a control: *fail* (control required; with the dipole the
+      paper's law, eq. 29, needs there);
+    - a ratio above 1 with the plan's control: the control's simulated excursion against
+      ``excursion_deg`` (warn from ``excursion_warn_deg``): the control is applied, and it is
+      sufficient when the simulation shows the attitude held;
+    - no ratio above 1: the same simulated excursion (a disturbance below GG can still pump a
+      libration, paper eq. 26)."""
     i = int(np.argmax(ratio))
     worst = float(ratio[i])
     k = int(step_index[i])
     where = "at t = 0" if k < 0 else f"at the end of step {k}"
+    status, v, _, _ = _excursion(sim, lim)
+    held = (f"simulated with them ({sim.description}) the attitude leaves LVLH by at most "
+            f"{v:.1f}° (limit {lim.excursion_deg:g}°, warning from {lim.excursion_warn_deg:g}°)")
     if worst > 1.0:
-        status: RowStatus = "fail"
-        why = (f"a disturbance reaches {worst:.3g}× the GG restoring torque {where}: control "
-               f"torque is required (the paper's law needs at least {dipole_a_m2[i]:.3g} A·m²). "
-               + scope)
+        need = (f"a disturbance reaches {worst:.3g}× the GG restoring torque {where}: control "
+                f"torque is required (the paper's law needs at least {dipole_a_m2[i]:.3g} A·m² "
+                "to cancel it)")
+        if controlled:
+            why = f"{need}; the plan's control is applied, and {held}. "
+        else:
+            status = "fail"
+            why = f"{need}, and the plan states none ({held}). "
     else:
-        status = "pass"
         why = (f"every disturbance stays below the GG restoring torque (at most {worst:.3g}× "
-               f"it, {where}). " + scope)
+               f"it, {where}); {held}. ")
     return Row("disturbance", 9, DISTURBANCE_TITLE, status, worst, 1.0, "disturbance / GG",
-               k, float(t_s[i]), "static", why, DISTURBANCE_CITE)
+               k, float(t_s[i]), "both", why + scope, DISTURBANCE_CITE)
 
 
-def forced_resonance(h: History, lim: Limits) -> Row:
+def resonance_build_up_s(k_pitch: float, rate_rad_s: float) -> float:
+    r"""Time an orbit-rate pitch disturbance takes to build the forced response of paper
+    eq. (26) up from rest: the first peak of the beat of the undamped pitch oscillator
+    :math:`\ddot\theta + 3k_{pitch}\Omega^2\theta = (T_0/I_y)\sin\Omega t`, whose response
+    from rest :math:`\theta \propto \sin\Omega t - (\Omega/\omega_n)\sin\omega_n t`,
+    :math:`\omega_n = \Omega\sqrt{3k_{pitch}}`, has its envelope's first maximum at
+    :math:`t = \pi/\lvert\Omega - \omega_n\rvert` (PHYSICS.md §7). Infinite at resonance
+    (the response grows for ever) and for a pitch-unstable k_pitch ≤ 0."""
+    if not rate_rad_s > 0.0:
+        raise ValueError("the orbit rate must be positive")
+    if not k_pitch > 0.0:
+        return math.inf
+    d = abs(1.0 - math.sqrt(3.0 * k_pitch)) * rate_rad_s
+    return math.inf if d == 0.0 else math.pi / d
+
+
+def forced_resonance(h: History, lim: Limits, sim: Simulated | None = None,
+                     forcing: str | None = None, rate_rad_s: float | None = None) -> Row:
     """Warning (row 9): the forced pitch amplification 1/|3k_pitch - 1| of paper eq. (26)
-    reaches ``resonance_amplification`` at some instant of the Lagrange history."""
+    reaches ``resonance_amplification`` at some instant of the Lagrange history.
+
+    ``sim``: a simulation with the orbit-rate disturbances on (``forcing`` names them; orbit
+    rate ``rate_rad_s``) through the plan's own timeline, which lasts past the end of the
+    history at least :func:`resonance_build_up_s` of the final structure: every
+    configuration is then forced for as long as the plan holds it, and the last one until its
+    forced response has built up. With it an amplified instant is judged on what the forcing
+    does, the simulated excursion from that instant on against ``excursion_deg`` (warn from
+    ``excursion_warn_deg``), instead of warned about."""
     kp = h.assessment.k_pitch
     d = np.abs(3.0 * kp - 1.0)
     stable = h.assessment.region == Region.LAGRANGE
     d = np.where(stable, d, np.inf)
     i = int(np.argmin(d))
     amp = float("inf") if d[i] == 0.0 else (0.0 if not np.isfinite(d[i]) else 1.0 / d[i])
-    step, t = _at(h, i)
+    step, t = at(h, i)
     status: RowStatus = "warn" if amp >= lim.resonance_amplification else "pass"
+    why = (f"the pitch response to an orbit-rate disturbance is amplified up to {amp:.3g}× "
+           f"(k_pitch {float(kp[i]):.4g}; resonance at 1/3)")
+    evidence: Evidence = "static"
+    if status == "warn" and sim is not None and forcing and rate_rad_s is not None:
+        build = resonance_build_up_s(float(kp[-1]), rate_rad_s)
+        after = float(sim.t_s[-1]) - float(h.t_s[-1])
+        if after >= build:
+            status, v, _, _ = _excursion(sim, lim, mask=sim.t_s >= t)
+            evidence = "both"
+            why += (f"; simulated with the orbit-rate disturbances on ({forcing}) through the "
+                    f"plan and {after / 3600.0:.3g} h past its end (the final structure's "
+                    f"forced response, k_pitch {float(kp[-1]):.4g}, builds up in "
+                    f"{build / 3600.0:.3g} h), the attitude leaves LVLH by at most {v:.1f}° "
+                    f"from that instant on (limit {lim.excursion_deg:g}°, warning from "
+                    f"{lim.excursion_warn_deg:g}°)")
+        else:
+            why += ("; the simulation ends before the final structure's forced response "
+                    f"builds up ({build / 3600.0:.3g} h), so it does not judge it")
     return Row("forced_resonance", 9, "No forced pitch resonance (k_pitch near 1/3)", status,
-               amp, lim.resonance_amplification, "amplification", step, t, "static",
-               f"the pitch response to an orbit-rate disturbance is amplified up to {amp:.3g}× "
-               f"(k_pitch {float(kp[i]):.4g}; resonance at 1/3).",
-               "paper §IV, eq. (26); PHYSICS.md §7")
+               amp, lim.resonance_amplification, "amplification", step, t, evidence,
+               why + ".", "paper §IV, eq. (26); PHYSICS.md §7")
