@@ -12,7 +12,7 @@ import type { SimulationOptions } from "../api/types";
 
 type DisturbancesResponse = components["schemas"]["DisturbancesResponse"];
 type StepDisturbances = components["schemas"]["StepDisturbances"];
-type ControlIn = components["schemas"]["ControlIn"];
+type ControlIn = components["schemas"]["MagneticControl"];
 
 /** The torque models that need the plan's environment, with their labels. */
 export const ENVIRONMENT_TORQUES: [string, string][] = [

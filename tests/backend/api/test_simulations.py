@@ -263,3 +263,36 @@ def test_the_service_alone_starts_its_own_cluster_and_stops_it(data_dir: Path) -
     left = [p for p in psutil.Process().children(recursive=True)
             if p.pid in spawned and p.status() != psutil.STATUS_ZOMBIE]
     assert not left, "a process of the service's cluster outlived it"
+
+
+def test_simulate_and_the_job_take_the_plans_control_and_options_control_wins(
+        client: TestClient) -> None:
+    """Without options.control /simulate and the job route run plan.environment.control (the
+    same result as passing it as options.control); options.control, when given, wins."""
+    doc = demo()
+    doc["environment"] = {"epoch_utc": "2026-03-20T00:00:00Z", "atmosphere": {"model": "none"}}
+    plan_control = {"law": "cross_product", "kp_n_m_rad": 1e3, "kd_n_m_s_rad": 1e6,
+                    "dipole_limit_A_m2": 1e5, "window_deg": 45.0}
+    other = {"law": "paper_pitch", "kp_n_m_rad": 10.0, "kd_n_m_s_rad": 1e4,
+             "dipole_limit_A_m2": 100.0, "window_deg": 30.0}
+    options = {"t_end_s": 3000.0, "sample_s": 100.0}
+    with_plan = dict(doc, environment=dict(doc["environment"], control=plan_control))
+    implicit = client.post("/api/v1/simulate", json={"plan": with_plan, "options": options})
+    explicit = client.post("/api/v1/simulate", json={"plan": doc, "options": dict(
+        options, control=plan_control)})
+    assert implicit.status_code == explicit.status_code == 200, implicit.text
+    a, b = implicit.json(), explicit.json()
+    assert a["control"] == b["control"] == plan_control
+    assert a["result"]["control_dipole_a_m2"] == b["result"]["control_dipole_a_m2"]
+    assert a["result"]["pitch_deg"] == b["result"]["pitch_deg"]
+    wins = client.post("/api/v1/simulate", json={"plan": with_plan, "options": dict(
+        options, control=other)})
+    assert wins.status_code == 200 and wins.json()["control"] == other
+    job = client.post("/api/v1/simulations", json={"plan": with_plan, "options": options})
+    assert job.status_code == 202, job.text
+    done = _wait(client, job.json()["id"])
+    assert done["status"] == "done", done
+    result = client.get(f"/api/v1/simulations/{job.json()['id']}/result.csv")
+    assert result.status_code == 200
+    head = result.text.splitlines()[0].split(",")
+    assert "control_dipole_a_m2_x" in head and "torque_control_n_m_x" in head

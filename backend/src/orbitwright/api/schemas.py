@@ -6,7 +6,14 @@ from typing import Annotated, Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Discriminator, Field, Tag
 
-from orbitwright.plan.schema import Component, InitialAttitude, MomentRow, Orbit, Plan
+from orbitwright.plan.schema import (
+    Component,
+    InitialAttitude,
+    MagneticControl,
+    MomentRow,
+    Orbit,
+    Plan,
+)
 
 RegionName = Literal["lagrange", "debra_delp", "unstable"]
 ModeName = Literal["pitch", "roll_yaw_divergent", "roll_yaw_oscillatory"]
@@ -311,26 +318,6 @@ class PerturbationIn(_In):
         0, description="Seed of the draw (numpy default_rng): the same seed, the same run.")
 
 
-class ControlIn(_In):
-    """A magnetic torquer on the base body and the law that commands it (docs/environment.md;
-    needs the plan's environment)."""
-
-    law: Literal["paper_pitch", "cross_product"] = Field(
-        description="paper_pitch: the paper's geomagnetic law (eqs. 28-29), M = [0, 0, M_z] "
-        "from a PD on the pitch error and rate, applied only where the field's x component "
-        "dominates (η within window_deg of 90° ± n·180°); cross_product: the three-axis law "
-        "M = B × T_d / |B|², T_d = −kp·e − kd·ω_rel.")
-    kp_n_m_rad: Annotated[float, Field(ge=0.0, le=1e12, allow_inf_nan=False)] = Field(
-        description="Proportional gain, N·m/rad.")
-    kd_n_m_s_rad: Annotated[float, Field(ge=0.0, le=1e15, allow_inf_nan=False)] = Field(
-        description="Rate gain, N·m·s/rad.")
-    dipole_limit_A_m2: Annotated[float, Field(gt=0.0, le=1e9, allow_inf_nan=False)] = Field(
-        description="Largest dipole per axis, A·m² (the cross-product law keeps the "
-        "direction when it saturates).")
-    window_deg: Annotated[float, Field(ge=0.0, le=90.0, allow_inf_nan=False)] = Field(
-        45.0, description="paper_pitch: half-width of the window about η = 90° ± n·180°, deg.")
-
-
 class SimulationOptions(_In):
     """How to simulate a plan."""
 
@@ -347,9 +334,11 @@ class SimulationOptions(_In):
                                description="External torques: gravity_gradient, "
                                "solar_pressure, aerodynamic, magnetic_residual (all but the "
                                "first need the plan's environment); [] is torque-free.")
-    control: ControlIn | None = Field(
-        None, description="Magnetic control law (none: uncontrolled); its torque is the "
-        "result's torque_control_n_m, the dipole it commanded control_dipole_a_m2.")
+    control: MagneticControl | None = Field(
+        None, description="Magnetic control law (the plan's MagneticControl model). Which "
+        "wins: options.control when given; else the plan's environment.control; with "
+        "neither the run is uncontrolled. Its torque is the result's torque_control_n_m, the "
+        "dipole it commanded control_dipole_a_m2.")
     t_end_s: Annotated[float, Field(gt=0.0, allow_inf_nan=False)] | None = Field(
         None, description="End time, s (default: end of the last step plus two orbits)."
     )
@@ -413,8 +402,9 @@ class SimulationDocument(BaseModel):
     torques: list[str]
     perturbation: PerturbationIn | None = Field(
         description="The perturbation of the initial state as run (null: none).")
-    control: ControlIn | None = Field(
-        None, description="The control law as run (null: none).")
+    control: MagneticControl | None = Field(
+        None, description="The control law as run: options.control, else the plan's "
+        "environment.control (null: none).")
     initial_angles_deg: list[float] = Field(
         description="Initial roll, pitch, yaw as run (the plan's plus the perturbation), deg.")
     initial_rates_deg_s: list[float] = Field(

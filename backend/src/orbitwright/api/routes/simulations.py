@@ -19,6 +19,7 @@ from orbitwright.api.schemas import (
     SimulationDocument,
     SimulationJob,
 )
+from orbitwright.assess import control_of
 from orbitwright.jobs import Job, JobManager, QueueFull
 from orbitwright.physics.construction import SequenceError
 from orbitwright.physics.sampling import sample_count
@@ -35,7 +36,8 @@ def prepare_request(req: SimulateRequest, synchronous: bool) -> simulation.Prepa
             sample_s=o.sample_s, kernel=o.kernel, synchronous=synchronous,
             perturbation=None if o.perturbation is None else simulation.Perturbation(
                 **o.perturbation.model_dump()),
-            control=None if o.control is None else simulation.Control(**o.control.model_dump()),
+            control=control_of(req.plan) if o.control is None
+            else simulation.Control(**o.control.model_dump()),
         )
     except SequenceError as exc:
         raise sequence_error(exc, ("body", "plan")) from exc
@@ -57,7 +59,9 @@ async def simulate(
     format: Annotated[str | None, Query(pattern="^(json|csv)$")] = None,
 ) -> Response:
     """Run a simulation now (within the synchronous budget; longer runs go to the job API).
-    It is prepared in a worker thread and runs on the cluster, ahead of the queued jobs."""
+    It is prepared in a worker thread and runs on the cluster, ahead of the queued jobs.
+    The magnetic control is options.control when given, else the plan's
+    environment.control (neither: uncontrolled)."""
     prepared = await run_in_threadpool(prepare_request, req, True)
     try:
         data = await jobs.run_sync(_jobs(request).cluster, prepared)
@@ -114,7 +118,9 @@ def too_many(exc: Exception) -> JSONResponse:
              responses={429: {"description": "This client has its limit of jobs queued or "
                               "running (Retry-After says when to try again)."}})
 def submit(req: SimulateRequest, request: Request) -> Response:
-    """Queue a simulation on the cluster; poll it with GET, cancel it with DELETE."""
+    """Queue a simulation on the cluster; poll it with GET, cancel it with DELETE. The
+    magnetic control is options.control when given, else the plan's environment.control
+    (neither: uncontrolled)."""
     prepared = prepare_request(req, synchronous=False)
     try:
         job = _jobs(request).submit(prepared, client_key(request))
