@@ -240,8 +240,42 @@ def test_row_9_is_judged_by_the_assessment_from_table_1() -> None:
         by_hand.append(max(float(np.max(np.abs(lv.peak_n_m[:2]) / gg))
                            for lv in st.table.levels.values()))
     assert row["value"] == pytest.approx(max(by_hand), rel=1e-12)
-    assert row["status"] == ("fail" if max(by_hand) > 1.0 else "pass")
-    assert row["evidence"] == "static" and "Self-shadowing" in row["why"]
+    assert row["evidence"] == "both" and "Self-shadowing" in row["why"]
+    assert "solar pressure" in row["why"]  # the run had the disturbances on
+
+
+def _row_9(doc: dict[str, Any]) -> dict[str, Any]:
+    plan = Plan.model_validate(doc)
+    p = assess.prepared(plan).kinematic
+    return {x["id"]: x for x in assess.verdict_table(
+        plan, simulated=(p, simulation.run(p)))}["disturbance"]
+
+
+def test_row_9_control_required_fails_without_control_and_is_judged_by_simulation_with_it(
+        ) -> None:
+    """Table 2 row 9, "control torque must be applied when the disturbance exceeds GG": a
+    light structure with a large sunlit plate (solar pressure far above GG) fails without a
+    control; with one it is judged on the simulation with the disturbances and the control on
+    (pass under the excursion limit, fail over it: the same plan with a limit below its
+    simulated excursion)."""
+    doc = copy.deepcopy(DEMO)
+    doc["components"].append({"id": "sail", "shape": "plate", "mass_kg": 50.0,
+                              "position_m": [0.0, 0.0, -40.0], "size_m": [60.0, 60.0],
+                              "normal": "x"})
+    doc["environment"] = {"epoch_utc": "2026-03-20T00:00:00Z", "atmosphere": {"model": "none"}}
+    bare = _row_9(doc)
+    assert bare["value"] > 1.0 and bare["status"] == "fail" and "states none" in bare["why"]
+    doc["environment"]["control"] = {"law": "cross_product", "kp_n_m_rad": 1e3,
+                                     "kd_n_m_s_rad": 1e6, "dipole_limit_A_m2": 1e5}
+    held = _row_9(doc)
+    assert held["value"] == pytest.approx(bare["value"], rel=1e-12)
+    assert "control is applied" in held["why"] and "cross_product" in held["why"]
+    excursion = float(held["why"].split("at most ")[1].split("°")[0])
+    assert excursion < 179.0
+    doc["limits"] = {"excursion_deg": 180.0, "excursion_warn_deg": (excursion + 180.0) / 2.0}
+    assert _row_9(doc)["status"] == "pass"
+    doc["limits"] = {"excursion_deg": excursion * 0.5, "excursion_warn_deg": excursion * 0.25}
+    assert _row_9(doc)["status"] == "fail"
 
 
 JOINT_ROWS = ("moi_magnitude_change", "product_of_inertia", "moi_speed", "energy_dissipation")
@@ -313,7 +347,10 @@ def test_the_plans_magnetic_control_is_simulated_by_the_assessment() -> None:
     assert runs.kinematic.control is not None and free.kinematic.control is None
     out = assess.assess(runs)
     c = doc["environment"]["control"]
-    p = simulation.prepare(plan, perturbation=assess.PERTURBATION, control={
+    torques = ("gravity_gradient", "solar_pressure")  # DEMO's plate; no air, no dipole
+    assert runs.kinematic.torques == torques
+    p = simulation.prepare(plan, perturbation=assess.PERTURBATION, torques=torques,
+                           t_end_s=runs.kinematic.t_end_s, control={
         "law": c["law"], "kp_n_m_rad": c["kp_n_m_rad"], "kd_n_m_s_rad": c["kd_n_m_s_rad"],
         "dipole_limit_A_m2": c["dipole_limit_A_m2"]})
     peak = float(np.degrees(simulation.run(p).axis_deviation_rad).max())

@@ -18,6 +18,7 @@ from orbitwright.physics.criteria import (
     share_stable,
     verdict_json,
 )
+from orbitwright.physics.criteria_history import Simulated
 from orbitwright.physics.stability import OFFSET_LIMIT_DEG, Assessment, assess
 from scipy.spatial.transform import Rotation
 
@@ -302,16 +303,61 @@ def test_verdict_json_reports_the_step_and_time_of_the_verdicts_sample() -> None
     assert type(got["step_index"]) is int and type(got["t_s"]) is float
 
 
-def test_disturbance_row_fails_just_above_the_gg_torque_and_passes_just_below() -> None:
+def _simulated(peak_deg: float) -> Simulated:
+    t = np.linspace(0.0, 300.0, 7)
+    dev = np.radians(np.array([0.0, 1.0, peak_deg, 2.0, 1.0, 0.5, 0.0]))
+    return Simulated(t, np.array([-1, 0, 0, 1, 1, 1, 1]), dev, dev, "a test run")
+
+
+def test_disturbance_row_control_required_above_gg_and_judged_by_the_simulation() -> None:
+    """Row 9: below GG the simulated excursion decides; above GG a plan without control
+    fails whatever the simulation shows, and a plan with one is judged on its simulation
+    (pass, warn, fail across the excursion limits)."""
     from orbitwright.physics import criteria as cr
 
+    lim = cr.Limits()
     steps, t = np.array([-1, 0, 1]), np.array([0.0, 100.0, 250.0])
     dipole = np.array([1.0, 2.0, 3.0])
-    below = cr.disturbance_row(steps, t, np.array([0.5, 0.999, 0.2]), dipole, "scope.")
+    below = cr.disturbance_row(steps, t, np.array([0.5, 0.999, 0.2]), dipole, "scope.", lim,
+                               _simulated(10.0), controlled=False)
     assert below.status == "pass" and below.value == 0.999 and below.limit == 1.0
     assert below.worst_step == 0 and below.worst_t_s == 100.0 and below.row == 9
-    assert below.why.endswith("scope.")
-    above = cr.disturbance_row(steps, t, np.array([0.5, 0.2, 1.001]), dipole, "scope.")
-    assert above.status == "fail" and above.worst_step == 1 and above.worst_t_s == 250.0
-    assert "control torque is required" in above.why and "3 A·m²" in above.why
+    assert below.why.endswith("scope.") and below.evidence == "both"
+    pumped = cr.disturbance_row(steps, t, np.array([0.5, 0.999, 0.2]), dipole, "scope.", lim,
+                                _simulated(95.0), controlled=False)
+    assert pumped.status == "fail"
+    above = np.array([0.5, 0.2, 1.001])
+    bare = cr.disturbance_row(steps, t, above, dipole, "scope.", lim, _simulated(10.0),
+                              controlled=False)
+    assert bare.status == "fail" and bare.worst_step == 1 and bare.worst_t_s == 250.0
+    assert "control torque is required" in bare.why and "3 A·m²" in bare.why
+    assert "states none" in bare.why
+    for peak, status in ((59.9, "pass"), (60.01, "warn"), (89.9, "warn"), (90.01, "fail")):
+        row = cr.disturbance_row(steps, t, above, dipole, "scope.", lim, _simulated(peak),
+                                 controlled=True)
+        assert row.status == status, (peak, row.why)
+        assert "control is applied" in row.why and "a test run" in row.why
     assert cr.disturbance(None).status == "not_judged"
+
+
+def test_resonance_build_up_is_the_first_peak_of_the_forced_beat() -> None:
+    """resonance_build_up_s against the undamped pitch oscillator forced at the orbit rate,
+    integrated from rest (scipy): its largest |θ| over two build-up times falls within a
+    quarter orbit of the build-up time, where it is about twice eq. (26)'s steady amplitude."""
+    from orbitwright.physics.criteria import resonance_build_up_s
+    from scipy.integrate import solve_ivp
+
+    for k in (0.21, 0.30, 0.32):
+        wn = OM * math.sqrt(3.0 * k)
+        build = resonance_build_up_s(k, OM)
+        sol = solve_ivp(lambda _t, y, wn=wn: [y[1], -wn * wn * y[0] + math.sin(OM * _t)],
+                        (0.0, 2.0 * build), [0.0, 0.0], rtol=1e-10, atol=1e-14,
+                        dense_output=True, max_step=2.0 * math.pi / OM / 50.0)
+        ts = np.linspace(0.0, 2.0 * build, 20001)
+        theta = np.abs(sol.sol(ts)[0])
+        period = 2.0 * math.pi / OM
+        assert abs(ts[int(np.argmax(theta))] - build) < 0.25 * period + 0.02 * build
+        steady = 1.0 / abs(wn * wn - OM * OM)
+        assert theta.max() == pytest.approx(2.0 * steady * (OM / wn + 1.0) / 2.0, rel=0.05)
+    assert resonance_build_up_s(1.0 / 3.0, OM) == math.inf
+    assert resonance_build_up_s(-0.1, OM) == math.inf
