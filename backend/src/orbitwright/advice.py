@@ -56,7 +56,13 @@ from pydantic import ValidationError
 from scipy.optimize import brentq
 
 from orbitwright import analysis, simulation
-from orbitwright.assess import compliant_joints, control_of, plan_hash
+from orbitwright.assess import (
+    compliant_joints,
+    control_of,
+    plan_hash,
+    torques_of,
+    worst_disturbance,
+)
 from orbitwright.physics import criteria
 from orbitwright.physics.construction import SequenceError
 from orbitwright.plan import convert
@@ -202,20 +208,35 @@ class Runner:
         """Peak excursion (deg) and its time (s) of ``plan`` simulated from t = 0 to
         ``settle_orbits`` after the end of its last step, counted from the start of
         ``from_step`` (default: t = 0)."""
+        _, r, t0 = self._run(plan, from_step=from_step, model=model)
+        sel = r.t_s >= t0
+        v = criteria.attitude_excursion(r.axis_deviation_rad[sel])
+        return v.value, float(r.t_s[sel][v.sample_index])
+
+    def peak_dipole(self, plan: Plan, *, model: simulation.ModelName = "kinematic"
+                    ) -> tuple[float, float]:
+        """Peak excursion (deg) of ``plan`` simulated as :meth:`excursion` does, and the
+        largest dipole per axis its control law commanded at the samples (A·m²)."""
+        p, r, _ = self._run(plan, model=model)
+        dipole = simulation.environment_columns(p, r).get("control_dipole_a_m2")
+        peak = 0.0 if dipole is None else float(np.max(np.abs(dipole)))
+        return criteria.attitude_excursion(r.axis_deviation_rad).value, peak
+
+    def _run(self, plan: Plan, *, from_step: int | None = None,
+             model: simulation.ModelName = "kinematic"
+             ) -> tuple[simulation.Prepared, simulation.Result, float]:
         self._check()
         seq = None if model == "dynamic" else convert.sequence(plan)
         orbit = convert.orbit(plan.orbit)
         t_plan = seq.t_end_s if seq is not None else convert.multibody_sequence(plan).t_end_s
         t_end = t_plan + self.settings.settle_orbits * orbit.period_s
-        p = simulation.prepare(plan, model=model, t_end_s=t_end, sequence=seq,
-                               perturbation=self.settings.perturbation,
+        p = simulation.prepare(plan, model=model, torques=torques_of(plan), t_end_s=t_end,
+                               sequence=seq, perturbation=self.settings.perturbation,
                                control=control_of(plan))
         r = simulation.run(p, should_stop=self.should_stop, max_segment_s=p.period_s / 8.0)
         self.simulations += 1
         t0 = 0.0 if from_step is None or seq is None else float(seq.step_start_s[from_step])
-        sel = r.t_s >= t0
-        v = criteria.attitude_excursion(r.axis_deviation_rad[sel])
-        return v.value, float(r.t_s[sel][v.sample_index])
+        return p, r, t0
 
 
 # -- safe speeds -------------------------------------------------------------------------------
@@ -575,6 +596,10 @@ def smallest_dipole(runner: Runner, doc: dict[str, Any]) -> dict[str, Any]:
     current, _ = runner.excursion(plan, model=model)
     out = base | {"applicable": True, "law": law, "kp_n_m_rad": kp, "kd_n_m_s_rad": kd,
                   "window_deg": window, "model": model, "current_excursion_deg": current}
+    ratio, _ = worst_disturbance(plan)
+    if current < s.limit_deg and own is None and ratio > 1.0:
+        return out | _required_control(runner, doc, law, kp, kd, window, model, ratio,
+                                       current, before)
     if current < s.limit_deg:
         return out | {"simulations": runner.simulations - before, "why": (
             f"the plan already stays under {s.limit_deg:g}° ({current:.1f}°"
@@ -595,6 +620,39 @@ def smallest_dipole(runner: Runner, doc: dict[str, Any]) -> dict[str, Any]:
         f"a {m:.4g} A·m² dipole limit of {what} brings the excursion from {current:.4g}° to "
         f"{e:.4g}°, under {s.limit_deg:g}° (paper §IV, eqs. 28-29: control torque where the "
         "disturbance exceeds gravity gradient)."))
+
+
+def _required_control(runner: Runner, doc: dict[str, Any], law: ControlLaw,
+                      kp: float, kd: float, window: float, model: simulation.ModelName,
+                      ratio: float, current: float, before: int) -> dict[str, Any]:
+    """Row 9 when the plan stays under the limit but a disturbance exceeds gravity gradient
+    (paper Table 2: control torque must be applied): the proposed law with the smallest
+    dipole limit at which it never saturates — the largest dipole it commands, sampled, in a
+    simulation with the schema's largest limit (so the proposal is the law as designed, not
+    a clipped one) — and that simulation's excursion, the row's evidence."""
+    s = runner.settings
+    free = _plan(controlled(doc, law, kp, kd, s.max_dipole_a_m2, window))
+    excursion, peak = runner.peak_dipole(free, model=model)
+    what = f"the proposed {law} law (kp {kp:.4g} N·m/rad, kd {kd:.4g} N·m·s/rad)"
+    fields = {"simulations": runner.simulations - before,
+              "evaluations": [[s.max_dipole_a_m2, excursion]],
+              "unsafe_dipole_a_m2": None, "unsafe_excursion_deg": None}
+    if not (peak > 0.0) or excursion >= s.limit_deg:
+        return fields | {"why": (
+            f"a disturbance reaches {ratio:.3g}× the GG restoring torque, so control is "
+            f"required (Table 2 row 9), but {what} "
+            + ("commands no dipole" if not peak > 0.0 else
+               f"leaves the excursion at {excursion:.4g}°, above {s.limit_deg:g}°")
+            + ": no dipole is proposed.")}
+    dipole = min(max(peak, s.min_dipole_a_m2), s.max_dipole_a_m2)
+    new = controlled(doc, law, kp, kd, dipole, window)
+    return fields | {"dipole_limit_A_m2": dipole, "excursion_deg": excursion,
+                     "plan": new, "patch": patch_between(doc, new), "why": (
+        f"a disturbance reaches {ratio:.3g}× the GG restoring torque, so control torque is "
+        f"required (paper Table 2 row 9; the plan stays under {s.limit_deg:g}° without it, "
+        f"{current:.4g}°): {what} commands at most {dipole:.4g} A·m², "
+        f"the smallest dipole limit at which it never saturates; simulated with it the "
+        f"excursion is {excursion:.4g}°.")}
 
 
 # -- the whole advice --------------------------------------------------------------------------

@@ -124,3 +124,28 @@ def test_the_reports_verdicts_are_the_assessments_with_the_plans_control(
     values = re.findall(r"leaves LVLH by at most ([0-9.]+)°", page.text)
     peak = done["result"]["simulation"]["peak_excursion_deg"]
     assert values and float(values[0]) == pytest.approx(peak, abs=0.05)
+
+
+def test_the_advice_proposes_the_control_row_9_requires_and_the_assessment_passes_it(
+        client: TestClient) -> None:
+    """The flagship without its control: under the limit already, but solar pressure exceeds
+    gravity gradient, so the advice proposes the paper's law with the smallest dipole limit
+    at which it never saturates; applied, the assessment's row 9 passes (it failed
+    without)."""
+    doc = client.get("/api/v1/presets/sps2000-c1-c2-c3").json()
+    del doc["environment"]["control"]
+    r = client.post("/api/v1/advice", json={"plan": doc, "speed_steps": [], "damping": False})
+    assert r.status_code == 202, r.text
+    done = wait_stopped(client, f"/api/v1/advice/{r.json()['id']}")
+    assert done["status"] == "done", done
+    mag = done["result"]["magnetic_control"]
+    assert mag["applicable"] is True and mag["law"] == "paper_pitch", mag
+    assert mag["dipole_limit_A_m2"] > 0.0 and "never saturates" in mag["why"]
+    assert mag["patch"][0]["path"] == "/environment/control"
+    for plan, status in ((doc, "fail"), (mag["plan"], "pass")):
+        job = client.post("/api/v1/assess", json={"plan": plan})
+        assert job.status_code == 202, job.text
+        out = wait_stopped(client, f"/api/v1/assess/{job.json()['id']}")
+        assert out["status"] == "done", out
+        rows = {x["id"]: x for x in out["result"]["verdicts"]}
+        assert rows["disturbance"]["status"] == status, rows["disturbance"]["why"]

@@ -145,7 +145,11 @@ class MagneticControlSuggestion(BaseModel):
     model: str | None = Field(None, description="The model simulated: dynamic when parts "
                               "hang on compliant joints, else kinematic (as the assessment).")
     dipole_limit_A_m2: float | None = Field(description="Smallest simulated dipole limit "
-                                            "that kept the excursion under the limit.")
+                                            "that kept the excursion under the limit; when "
+                                            "the plan is already under it but a disturbance "
+                                            "exceeds gravity gradient (Table 2 row 9 requires "
+                                            "control), the smallest limit at which the law "
+                                            "never saturates.")
     current_excursion_deg: float | None = None
     excursion_deg: float | None = None
     unsafe_dipole_a_m2: float | None = None
