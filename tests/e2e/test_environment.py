@@ -10,7 +10,8 @@ from tests.e2e.conftest import expect_simulation, open_dashboard
 
 
 def test_environment_panel_disturbance_table_and_simulation(page: Page, dashboard: str) -> None:
-    open_dashboard(page, dashboard, "?preset=sps2000-c1-c2-c3&tab=stability")
+    # a preset without an environment (the flagship carries one)
+    open_dashboard(page, dashboard, "?preset=sps2000-c1-c3-c2&tab=stability")
     # without an environment the table says what it needs
     page.click("#dist-run")
     expect(page.locator("#dist-message")).to_contain_text("needs the plan's environment")

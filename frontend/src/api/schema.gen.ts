@@ -159,6 +159,8 @@ export interface paths {
          * Simulate
          * @description Run a simulation now (within the synchronous budget; longer runs go to the job API).
          *     It is prepared in a worker thread and runs on the cluster, ahead of the queued jobs.
+         *     The magnetic control is options.control when given, else the plan's
+         *     environment.control (neither: uncontrolled).
          */
         post: operations["simulate_api_v1_simulate_post"];
         delete?: never;
@@ -178,7 +180,9 @@ export interface paths {
         put?: never;
         /**
          * Submit
-         * @description Queue a simulation on the cluster; poll it with GET, cancel it with DELETE.
+         * @description Queue a simulation on the cluster; poll it with GET, cancel it with DELETE. The
+         *     magnetic control is options.control when given, else the plan's environment.control
+         *     (neither: uncontrolled).
          */
         post: operations["submit_api_v1_simulations_post"];
         delete?: never;
@@ -1145,40 +1149,6 @@ export interface components {
             /** Current Version */
             current_version: number;
         };
-        /**
-         * ControlIn
-         * @description A magnetic torquer on the base body and the law that commands it (docs/environment.md;
-         *     needs the plan's environment).
-         */
-        ControlIn: {
-            /**
-             * Law
-             * @description paper_pitch: the paper's geomagnetic law (eqs. 28-29), M = [0, 0, M_z] from a PD on the pitch error and rate, applied only where the field's x component dominates (η within window_deg of 90° ± n·180°); cross_product: the three-axis law M = B × T_d / |B|², T_d = −kp·e − kd·ω_rel.
-             * @enum {string}
-             */
-            law: "paper_pitch" | "cross_product";
-            /**
-             * Kp N M Rad
-             * @description Proportional gain, N·m/rad.
-             */
-            kp_n_m_rad: number;
-            /**
-             * Kd N M S Rad
-             * @description Rate gain, N·m·s/rad.
-             */
-            kd_n_m_s_rad: number;
-            /**
-             * Dipole Limit A M2
-             * @description Largest dipole per axis, A·m² (the cross-product law keeps the direction when it saturates).
-             */
-            dipole_limit_A_m2: number;
-            /**
-             * Window Deg
-             * @description paper_pitch: half-width of the window about η = 90° ± n·180°, deg.
-             * @default 45
-             */
-            window_deg?: number;
-        };
         /** Current */
         Current: {
             /** Excursion Deg */
@@ -1738,7 +1708,7 @@ export interface components {
             model?: string | null;
             /**
              * Dipole Limit A M2
-             * @description Smallest simulated dipole limit that kept the excursion under the limit.
+             * @description Smallest simulated dipole limit that kept the excursion under the limit; when the plan is already under it but a disturbance exceeds gravity gradient (Table 2 row 9 requires control), the smallest limit at which the law never saturates.
              */
             dipole_limit_A_m2: number | null;
             /** Current Excursion Deg */
@@ -2687,8 +2657,8 @@ export interface components {
             torques: string[];
             /** @description The perturbation of the initial state as run (null: none). */
             perturbation: components["schemas"]["PerturbationIn"] | null;
-            /** @description The control law as run (null: none). */
-            control?: components["schemas"]["ControlIn"] | null;
+            /** @description The control law as run: options.control, else the plan's environment.control (null: none). */
+            control?: components["schemas"]["MagneticControl"] | null;
             /**
              * Initial Angles Deg
              * @description Initial roll, pitch, yaw as run (the plan's plus the perturbation), deg.
@@ -2754,8 +2724,8 @@ export interface components {
              *     ]
              */
             torques?: string[];
-            /** @description Magnetic control law (none: uncontrolled); its torque is the result's torque_control_n_m, the dipole it commanded control_dipole_a_m2. */
-            control?: components["schemas"]["ControlIn"] | null;
+            /** @description Magnetic control law (the plan's MagneticControl model). Which wins: options.control when given; else the plan's environment.control; with neither the run is uncontrolled. Its torque is the result's torque_control_n_m, the dipole it commanded control_dipole_a_m2. */
+            control?: components["schemas"]["MagneticControl"] | null;
             /**
              * T End S
              * @description End time, s (default: end of the last step plus two orbits).

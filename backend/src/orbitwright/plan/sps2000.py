@@ -425,6 +425,29 @@ limit 60°, kinematic model, seeded perturbation): the search gives 0.5465× the
 same limit (C2a up to 1.99×, C2b and C3 past 100×), so they keep them (docs/sps2000.md)."""
 
 
+FLAGSHIP_EPOCH_UTC = "2026-03-20T14:46:00Z"
+"""The flagship's epoch: the March equinox of 2026, when the Sun lies in the equatorial orbit
+plane (the longest eclipse, and the sunlight in the plane of the side faces' normals: the
+case of paper Fig. 15)."""
+FLAGSHIP_CONTROL = {"law": "paper_pitch", "kp_n_m_rad": 0.005526, "kd_n_m_s_rad": 6.406,
+                    "dipole_limit_A_m2": 1.6e5, "window_deg": 45.0}
+"""The flagship's magnetic control, from the advice (:func:`orbitwright.advice.
+smallest_dipole` on the flagship with its environment and no control, docs/sps2000.md):
+solar pressure reaches 1.57× the GG restoring torque after the flights, so Table 2's row 9
+requires control; the advice proposes the paper's law (eqs. 28-29) with its gains
+k_p = 3Ω²I_y, k_d = 2√(k_p I_y) (I_y at t = 0; 0.005526 N·m/rad and 6.406 N·m·s/rad to four
+digits) and the smallest dipole limit at which that law never saturates, 1.582e5 A·m²,
+rounded up to 1.6e5 A·m² (rounding up keeps it unsaturated)."""
+
+
+def flagship_environment() -> s.Environment:
+    """The flagship's environment: :data:`FLAGSHIP_EPOCH_UTC`, the schema's defaults
+    (conical eclipse, the paper's tilted dipole, NRLMSIS at F10.7 150, no residual dipole)
+    and :data:`FLAGSHIP_CONTROL`."""
+    return s.Environment.model_validate({"epoch_utc": FLAGSHIP_EPOCH_UTC,
+                                         "control": FLAGSHIP_CONTROL})
+
+
 def safe_params(p: Sps2000Params | None = None) -> Sps2000Params:
     """``p`` with C1 no faster than :data:`SAFE_STRUT_SPEED_M_S`."""
     p = p or Sps2000Params()
@@ -437,14 +460,21 @@ def bundled(p: Sps2000Params | None = None) -> dict[str, s.Plan]:
     p = p or Sps2000Params()
     out = presets(p)
     safe = safe_params(p)
-    out[RECOMMENDED] = plan(ORDERS[RECOMMENDED], safe, note=(
+    c = FLAGSHIP_CONTROL
+    flagship = plan(ORDERS[RECOMMENDED], safe, note=(
         f"Speeds from the safe-speed search (POST /api/v1/advice, limit 60°): C1 at "
-        f"{safe.strut_speed_m_s:g} m/s instead of {p.strut_speed_m_s:g} m/s; simulated with "
-        "the kinematic model and a seeded perturbation, the attitude peaks at 59.6° in C1 and "
-        f"never tumbles (the same order at {p.strut_speed_m_s:g} m/s, preset "
-        f"{COUNTER_EXAMPLE}, reaches 179° after the flights). Every structure should also "
-        "carry a damper (paper §III.E): the kinematic model has none, so none is needed for "
-        "this verdict."))
+        f"{safe.strut_speed_m_s:g} m/s instead of {p.strut_speed_m_s:g} m/s (the same order "
+        f"at {p.strut_speed_m_s:g} m/s, preset {COUNTER_EXAMPLE}, reaches 179° after the "
+        "flights). Environment: the March equinox of 2026 (the Sun in the orbit plane). Solar "
+        "pressure on the arrays reaches 1.57× the gravity-gradient restoring torque after the "
+        "flights, so Table 2 requires control torque: the plan carries the paper's magnetic "
+        f"pitch law (eqs. 28-29, kp {c['kp_n_m_rad']:g} N·m/rad, kd {c['kd_n_m_s_rad']:g} "
+        f"N·m·s/rad) with the dipole limit the advice finds ({c['dipole_limit_A_m2']:.3g} "
+        "A·m², the smallest at which the law never saturates). The assessment (POST "
+        "/api/v1/assess) simulates it with solar pressure and drag on: docs/sps2000.md gives "
+        "every row. Energy dissipation (Table 2 row 8) still warns: a damper is judged only by "
+        "the dynamic model, which cannot yet drive this plan's deployments (docs/sps2000.md)."))
+    out[RECOMMENDED] = flagship.model_copy(update={"environment": flagship_environment()})
     out[COUNTER_EXAMPLE] = plan(ORDERS[RECOMMENDED], p, name_suffix=" (default speeds)", note=(
         "Counter-example: the recommended order at the default speeds. Its static verdicts "
         "all pass, but simulated (kinematic model, seeded perturbation) C1 swings the "
