@@ -17,6 +17,10 @@ Rows judged here (the dynamic rows need the simulation engine):
 
 Statuses: ``pass``, ``warn`` (on a boundary within :data:`BOUNDARY_BAND`, or in the DeBra-Delp
 region, which energy dissipation destabilises - PHYSICS.md §3), ``fail``.
+
+The rows of the verdict table (:class:`Row`, one function per row of Table 2 and the two
+warnings, docs/criteria.md) read the histories of :mod:`orbitwright.physics.criteria_history`
+(the sampled construction and the simulations) and what is computed there on them.
 """
 
 from __future__ import annotations
