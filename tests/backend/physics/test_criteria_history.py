@@ -3,7 +3,6 @@ rotation against closed forms on synthetic histories."""
 
 from __future__ import annotations
 
-
 import numpy as np
 import pytest
 from numpy.typing import NDArray
