@@ -55,9 +55,10 @@ def _sweep(client: Client, base: dict[str, Any], spec: sweeps.SweepSpec,
     ex = sweeps.expand(spec, base, max_runs=10**6)
     cpu0, here0 = _worker_cpu(client), time.process_time()
     t0 = time.perf_counter()
-    futures = sweeps.submit_runs(client, base, ex.targets, ex.values, options, None,
-                                 f"bench-{time.monotonic_ns()}")
+    futures, document = sweeps.submit_runs(client, base, ex.targets, ex.values, options, None,
+                                           f"bench-{time.monotonic_ns()}")
     rows = sweeps.gather_rows(futures, ex)
+    del document  # held until every run is done (sweeps.Sweep.document)
     wall = time.perf_counter() - t0
     if label:
         n = len(ex.values)

@@ -207,10 +207,11 @@ def sweep(path: Path, spec_args: dict[str, Any], options: dict[str, Any],
 
     c = cluster.connect(scheduler, workers)
     try:
-        futures = sweeps.submit_runs(c.client, base, ex.targets, ex.values, options, None,
-                                     f"cli-sweep-{uuid.uuid4()}")
+        futures, document = sweeps.submit_runs(c.client, base, ex.targets, ex.values, options,
+                                               None, f"cli-sweep-{uuid.uuid4()}")
         rows = sweeps.gather_rows(futures, ex, lambda n: print(
             f"\r{n}/{len(futures)} runs", end="", file=err, flush=True))
+        del document  # held until every run is done (sweeps.Sweep.document)
         print(file=err)
     finally:
         c.close()

@@ -538,6 +538,11 @@ class Sweep:
     submitted: float = field(default_factory=time.time)
     finished: float | None = None
     futures: dict[int, Future[Any]] = field(default_factory=dict)
+    document: dict[str, Future[Any]] | None = None
+    """The plan document scattered to the cluster (a future per field), held until the last
+    run is done: a
+    scattered future released while its dependents wait gets them cancelled (dask/distributed
+    #2039, #4612), which on a loaded machine lost every run of a sweep."""
     cancel_event: str = ""
     base: dict[str, Any] = field(default_factory=dict)
     """The plan document swept, and where each parameter goes in it (for :meth:`plan_of`)."""
@@ -582,8 +587,8 @@ class SweepManager:
                        targets=ex.targets, options=options)
             sw.cancel_event = f"orbitwright-sweep-cancel-{sw.id}"
             self._sweeps[sw.id] = sw
-        futures = submit_runs(self.client, base, ex.targets, ex.values, options,
-                              sw.cancel_event, f"sweep-{sw.id}")
+        futures, sw.document = submit_runs(self.client, base, ex.targets, ex.values, options,
+                                           sw.cancel_event, f"sweep-{sw.id}")
         sw.futures = dict(enumerate(futures))
         for i, f in enumerate(futures):
             f.add_done_callback(lambda f, i=i: self._finished(sw, i, f))
@@ -616,6 +621,7 @@ class SweepManager:
                 return sw
             sw.status, sw.finished = "cancelled", time.time()
             futures = list(sw.futures.values())
+            sw.document = None
         Event(sw.cancel_event, client=self.client).set()
         self.client.cancel(futures)
         return sw
@@ -630,10 +636,11 @@ class SweepManager:
         with self._lock:
             sw.futures.pop(i, None)
             sw.pending -= 1
-            if r is not None and sw.status == "running":
+            if sw.status == "running":
                 sw.rows.append(r)
             if sw.pending == 0 and sw.status == "running":
                 sw.status, sw.finished = "done", time.time()
+                sw.document = None
                 last = True
         if last:
             clear_event(self.client, sw.cancel_event)
@@ -650,25 +657,29 @@ class SweepManager:
 
 def submit_runs(client: Any, base: dict[str, Any], targets: list[Target],
                 values: list[list[Any]], options: dict[str, Any], cancel: str | None,
-                prefix: str) -> list[Future[Any]]:
-    """One task per run (the plan document sent to the cluster once), keys ``prefix-i``."""
+                prefix: str) -> tuple[list[Future[Any]], dict[str, Future[Any]]]:
+    """One task per run (the plan document sent to the cluster once), keys ``prefix-i``; and
+    the scattered document, which the caller holds until every run is done (:class:`Sweep`'s
+    ``document``)."""
     base_f = client.scatter(base, hash=False)
     n = len(values)
     futures: list[Future[Any]] = client.map(
         run_point, [base_f] * n, [targets] * n, values, [options] * n, [cancel] * n,
         key=[f"{prefix}-{i}" for i in range(n)], pure=False, retries=0)
-    return futures
+    return futures, base_f
 
 
-def to_row(i: int, labels: list[str], values: list[Any], f: Future[Any]
-           ) -> dict[str, Any] | None:
-    """The table row of a finished run's future; None when it was cancelled."""
+def to_row(i: int, labels: list[str], values: list[Any], f: Future[Any]) -> dict[str, Any]:
+    """The table row of a finished run's future: *done*, or *failed* with the reason — also
+    for a run the cluster cancelled or lost (a cancel of the sweep drops its rows before
+    this matters: :meth:`SweepManager._finished`), never silently left out."""
     try:
-        out = f.result() if f.status == "finished" else None
         if f.status == "error":
             return row(i, labels, values, "failed", error=failure_reason(f.exception()))
-        if out is None:
-            return None
+        if f.status != "finished":
+            return row(i, labels, values, "failed",
+                       error=f"the cluster did not run it to the end (its task is {f.status})")
+        out = f.result()
         if "error" in out:
             return row(i, labels, values, "failed", error=out["error"])
         return row(i, labels, values, "done", out)
@@ -683,9 +694,7 @@ def gather_rows(futures: list[Future[Any]], ex: Expanded,
     rows = []
     for n, f in enumerate(as_completed(futures), 1):
         i = index[f.key]
-        r = to_row(i, ex.labels, ex.values[i], f)
-        if r is not None:
-            rows.append(r)
+        rows.append(to_row(i, ex.labels, ex.values[i], f))
         f.release()
         if progress is not None:
             progress(n)

@@ -10,7 +10,7 @@ import time
 from typing import Any
 
 import numpy as np
-from distributed import Client, LocalCluster
+from distributed import Client, Future, LocalCluster
 from fastapi.testclient import TestClient
 from orbitwright.physics import stability
 from orbitwright.plan.schema import Plan
@@ -258,6 +258,25 @@ def test_killing_a_worker_loses_no_run_reported_done(client: TestClient,
     assert sum(x["status"] == "done" for x in rows.values()) >= 12 - 2
     _wait_until("the killed worker was not replaced",
                 lambda: len(dask_cluster.scheduler_info["workers"]) == 2)
+
+
+def test_a_run_the_cluster_cancels_is_failed_with_the_reason_and_the_plan_is_held(
+        client: TestClient, dask_cluster: LocalCluster) -> None:
+    """Not a cancel of the sweep: the run's row is *failed*, never silently left out (a
+    released scattered plan had every run of a sweep cancelled on a loaded machine: an empty
+    table with status *done*); the scattered plan is held while runs wait and let go after."""
+    sid = _speed_range(client, 6, 300.0, 12)  # the last waits for eleven before it
+    manager = client.app.state.sweeps  # type: ignore[attr-defined]
+    sw = manager.get(sid)
+    assert sw.document and all(f.status == "finished" for f in sw.document.values())
+    with Client(dask_cluster) as c:
+        c.cancel([Future(f"sweep-{sid}-11", client=c)], force=True)
+    final = _wait(client, sid)
+    assert final["status"] == "done" and sw.document is None
+    rows = {x["index"]: x for x in _table(client, sid)["rows"]}
+    assert len(rows) == 12
+    assert rows[11]["status"] == "failed", rows[11]
+    assert "did not run it to the end" in rows[11]["error"]
 
 
 def test_partial_results_are_polled_by_offset(client: TestClient) -> None:
